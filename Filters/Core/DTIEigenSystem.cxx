@@ -1,0 +1,241 @@
+// DTIEigenSystem.cxx: eigen-analysis of a symmetric 3x3 tensor (see DTIEigenSystem.h).
+//
+// Per call: no heap allocation (fixed-size Eigen types only), one Eigen solve, a handful of
+// flops of post-processing. Pipeline:
+//  1. non-finite check on all nine entries -> NonFinite;
+//  2. the upper triangle is mirrored into a symmetric matrix and multiplied by 2^-e, where 2^e is
+//     the power of two just above max|entry| (so the scaled max is in [0.5, 1)); scaling by a
+//     power of two is exact, so D and 2^k D give bit-identical directions;
+//  3. Eigen solve (Iterative: tridiagonal QR; ClosedForm: trigonometric roots + cross products);
+//  4. descending order, then re-orthonormalization anchored on the better-separated end of the
+//     spectrum (e1 when l1 - l2 >= l2 - l3, else e3), the sign convention, e3 = e1 x e2;
+//  5. degeneracy flags from the scaled eigenvalues, eigenvalues scaled back by 2^e (saturating
+//     at +-DBL_MAX instead of overflowing to Inf for entries near DBL_MAX).
+#include "DTIEigenSystem.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <utility>
+
+namespace dti
+{
+namespace
+{
+using Matrix3 = Eigen::Matrix3d;
+
+// 2^e for -1022 <= e <= 1023, built from its bits.
+inline double PowerOfTwo(int e)
+{
+  const std::uint64_t bits = static_cast<std::uint64_t>(e + 1023) << 52;
+  double r;
+  std::memcpy(&r, &bits, sizeof r);
+  return r;
+}
+
+// x * 2^e, exact whenever the result is a normal number.
+inline double ScaleByPowerOfTwo(double x, int e)
+{
+  if (e >= -1000 && e <= 1000)
+  {
+    return x * PowerOfTwo(e);
+  }
+  return std::ldexp(x, e); // rare: extreme entries; handles subnormal / overflow correctly
+}
+
+// The exponent e with m * 2^-e in [0.5, 1), for finite m > 0.
+inline int ExponentOf(double m)
+{
+  std::uint64_t bits;
+  std::memcpy(&bits, &m, sizeof bits);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  if (biased != 0)
+  {
+    return biased - 1022;
+  }
+  int e = 0;
+  std::frexp(m, &e); // subnormal
+  return e;
+}
+
+// Flips v so that its component of largest magnitude (the first one on ties) is positive.
+// Branch-free: the signs of eigenvectors are random, so branches here would mispredict.
+inline void ApplySignConvention(Vector3& v)
+{
+  double c = v[0];
+  double best = std::abs(v[0]);
+  const double a1 = std::abs(v[1]);
+  c = a1 > best ? v[1] : c;
+  best = a1 > best ? a1 : best;
+  c = std::abs(v[2]) > best ? v[2] : c;
+  v *= c < 0.0 ? -1.0 : 1.0;
+}
+
+// Unit vector orthogonal to the unit vector a, from b (meant to be nearly orthogonal to a and
+// of unit length). Falls back to the coordinate axis least aligned with a when b is
+// (pathologically) nearly parallel to a.
+inline Vector3 OrthogonalUnit(const Vector3& a, const Vector3& b)
+{
+  Vector3 r = b - a.dot(b) * a;
+  double n2 = r.squaredNorm();
+  if (!(n2 > 0.25))
+  {
+    int k = 0;
+    if (std::abs(a[1]) < std::abs(a[k]))
+    {
+      k = 1;
+    }
+    if (std::abs(a[2]) < std::abs(a[k]))
+    {
+      k = 2;
+    }
+    r = -a[k] * a;
+    r[k] += 1.0;
+    n2 = r.squaredNorm();
+  }
+  return r * (1.0 / std::sqrt(n2));
+}
+
+// True when x is finite (exponent bits not all ones); immune to -ffinite-math-only.
+inline bool FiniteBits(double x)
+{
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return (bits & 0x7ff0000000000000ULL) != 0x7ff0000000000000ULL;
+}
+
+// Runs one Eigen solver on the scaled symmetric matrix; ascending values as Eigen returns them.
+// Returns false if the solver failed or produced a non-finite number (not observed).
+inline bool Solve(const Matrix3& a, EigenSolver solver, Vector3& values, Matrix3& vectors)
+{
+  Eigen::SelfAdjointEigenSolver<Matrix3> es;
+  if (solver == EigenSolver::ClosedForm)
+  {
+    es.computeDirect(a, Eigen::ComputeEigenvectors);
+  }
+  else
+  {
+    es.compute(a, Eigen::ComputeEigenvectors);
+  }
+  values = es.eigenvalues();
+  vectors = es.eigenvectors();
+  // Entries are O(1) after scaling, so the sum is finite exactly when every entry is.
+  return es.info() == Eigen::Success && FiniteBits(values.sum() + vectors.sum());
+}
+} // namespace
+
+EigenSolver DefaultEigenSolver()
+{
+  // Chosen from the measurements in docs/eigen-solver-accuracy.md.
+  return EigenSolver::Iterative;
+}
+
+EigenSystem ComputeEigenSystem(const Tensor& d, EigenSolver solver)
+{
+  EigenSystem out; // zeros, identity frame, status Zero, flags false
+  if (!IsFinite(d))
+  {
+    out.status = EigenStatus::NonFinite;
+    return out;
+  }
+
+  // Largest |entry| of the upper triangle (the only part that is used).
+  const double xx = d(0, 0), xy = d(0, 1), xz = d(0, 2);
+  const double yy = d(1, 1), yz = d(1, 2), zz = d(2, 2);
+  double m = std::abs(xx);
+  m = std::max(m, std::abs(xy));
+  m = std::max(m, std::abs(xz));
+  m = std::max(m, std::abs(yy));
+  m = std::max(m, std::abs(yz));
+  m = std::max(m, std::abs(zz));
+  if (m == 0.0)
+  {
+    out.status = EigenStatus::Zero;
+    return out;
+  }
+
+  const int e = ExponentOf(m);
+  Matrix3 a;
+  a(0, 0) = ScaleByPowerOfTwo(xx, -e);
+  a(1, 1) = ScaleByPowerOfTwo(yy, -e);
+  a(2, 2) = ScaleByPowerOfTwo(zz, -e);
+  a(0, 1) = a(1, 0) = ScaleByPowerOfTwo(xy, -e);
+  a(0, 2) = a(2, 0) = ScaleByPowerOfTwo(xz, -e);
+  a(1, 2) = a(2, 1) = ScaleByPowerOfTwo(yz, -e);
+
+  Vector3 ascending;
+  Matrix3 q;
+  if (!Solve(a, solver, ascending, q))
+  {
+    // Not observed for finite input; try the other solver before giving up.
+    const EigenSolver other =
+      solver == EigenSolver::ClosedForm ? EigenSolver::Iterative : EigenSolver::ClosedForm;
+    if (!Solve(a, other, ascending, q))
+    {
+      out.status = EigenStatus::NonFinite;
+      return out;
+    }
+  }
+
+  // Descending order (Eigen returns ascending; enforce it against rounding anyway).
+  double l[3] = { ascending[2], ascending[1], ascending[0] };
+  Vector3 v[3] = { q.col(2), q.col(1), q.col(0) };
+  auto order = [&](int i, int j) {
+    if (l[i] < l[j])
+    {
+      std::swap(l[i], l[j]);
+      std::swap(v[i], v[j]);
+    }
+  };
+  order(0, 1);
+  order(1, 2);
+  order(0, 1);
+
+  // Orthonormal, right-handed frame, anchored on the better-determined end of the spectrum:
+  // e1 when l1 - l2 >= l2 - l3, else e3 (Eigen returns unit vectors, so the anchor is kept as
+  // it is). Selections by exact 0/1 blends: the choice is data dependent and would mispredict.
+  const double t = (l[0] - l[1]) >= (l[1] - l[2]) ? 1.0 : 0.0;
+  const Vector3 anchor = t * v[0] + (1.0 - t) * v[2];
+  Vector3 e2 = OrthogonalUnit(anchor, v[1]);
+  Vector3 e1 = t * anchor + (1.0 - t) * e2.cross(anchor); // e1 = e2 x e3 when anchored on e3
+  ApplySignConvention(e1);
+  ApplySignConvention(e2);
+  out.vectors.col(0) = e1;
+  out.vectors.col(1) = e2;
+  out.vectors.col(2) = e1.cross(e2);
+
+  // Degeneracy flags on the scaled values (no under/overflow possible there).
+  const double maxAbs = std::max(std::abs(l[0]), std::abs(l[2]));
+  out.e1Defined = (l[0] - l[1]) > kDegenerateGap * maxAbs;
+  out.e3Defined = (l[1] - l[2]) > kDegenerateGap * maxAbs;
+
+  for (int i = 0; i < 3; ++i)
+  {
+    const double s = ScaleByPowerOfTwo(l[i], e);
+    out.values[i] = std::min(std::max(s, -DBL_MAX), DBL_MAX);
+  }
+  out.status = EigenStatus::Ok;
+  return out;
+}
+
+void AlignFrame(Eigen::Matrix3d& frame, const Eigen::Matrix3d& previous)
+{
+  Vector3 e1 = frame.col(0);
+  Vector3 e2 = frame.col(1);
+  if (e1.dot(previous.col(0)) < 0.0)
+  {
+    e1 = -e1;
+  }
+  if (e2.dot(previous.col(1)) < 0.0)
+  {
+    e2 = -e2;
+  }
+  frame.col(0) = e1;
+  frame.col(1) = e2;
+  frame.col(2) = e1.cross(e2);
+}
+} // namespace dti

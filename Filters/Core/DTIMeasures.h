@@ -1,0 +1,54 @@
+// DTIMeasures.h: the anisotropy measures of the paper's Table 1 and the normalized eigenvalues
+// of its Eq. (1).
+//
+//   mu1 = (l1 + l2 + l3) / 3
+//   mu2 = ((l1 - l2)^2 + (l2 - l3)^2 + (l1 - l3)^2) / 9
+//   J4  = l1^2 + l2^2 + l3^2
+//   cl = (l1 - l2) / (3 mu1)    cp = 2 (l2 - l3) / (3 mu1)    cs = l3 / mu1
+//   FA = 3 / sqrt(2) * sqrt(mu2 / J4)        RA = sqrt(mu2) / (sqrt(2) mu1)
+//   ln_i = l_i / (3 mu1)
+//   MD = mu1 (mean diffusivity, in the tensor's own units)
+//
+// Defined results for every input (tested in Testing/Cxx/TestMeasures.cxx):
+// - Negative eigenvalues are not physical diffusivities. The measures are computed from the
+//   eigenvalues clamped at zero, max(l_i, 0), i.e. from the nearest positive semi-definite
+//   tensor in the Frobenius norm; nonPositive reports that clamping happened. So FA, RA, cl, cp,
+//   cs, ln_i all stay in [0, 1] and cl + cp + cs = ln_1 + ln_2 + ln_3 = 1 for every input.
+//   MD is the signed mean of the unclamped eigenvalues (it is the trace / 3 of the data).
+// - Zero (or all eigenvalues <= 0): the isotropic limit, FA = RA = cl = cp = 0, cs = 1,
+//   ln_i = 1/3.
+// - Scale invariant: the eigenvalues are divided by the largest before any product, so the
+//   dimensionless measures neither overflow nor underflow for entries from 1e-300 to 1e300.
+//   mu1, mu2 and J4 are reported in the tensor's own units (squared for mu2 and J4); those two
+//   can overflow to Inf only beyond 1e154, far outside any diffusivity.
+// - Non-finite eigenvalues give all measures 0 (ln_i = 1/3, cs = 1) and valid = false.
+#pragma once
+
+#include "DTITensor.h"
+
+namespace dti
+{
+struct Measures
+{
+  double cl = 0.0;
+  double cp = 0.0;
+  double cs = 1.0;
+  double fa = 0.0;
+  double ra = 0.0;
+  double md = 0.0;
+  double mu1 = 0.0; ///< of the clamped eigenvalues
+  double mu2 = 0.0; ///< of the clamped eigenvalues
+  double j4 = 0.0;  ///< of the clamped eigenvalues
+  Vector3 normalized = Vector3::Constant(1.0 / 3.0); ///< ln_1, ln_2, ln_3
+  bool nonPositive = false; ///< some eigenvalue was < 0 and was clamped
+  bool valid = true;        ///< false for non-finite eigenvalues
+};
+
+/// Measures from sorted eigenvalues l1 >= l2 >= l3.
+Measures ComputeMeasures(const Vector3& sortedEigenvalues);
+
+/// Eigenvalues (l1 >= l2 >= l3) with the given cl, cp, cs (cl + cp + cs = 1) and trace:
+/// l3 = cs trace / 3, l2 = l3 + cp trace / 2, l1 = l2 + cl trace. The inverse of Table 1, used by
+/// the phantom and by tests.
+Vector3 EigenvaluesFromShape(double cl, double cp, double cs, double trace);
+} // namespace dti

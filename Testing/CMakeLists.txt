@@ -1,0 +1,16 @@
+# The plugin's tests: C++ unit tests of the core, pvpython tests of the proxies, XML-driven GUI
+# tests. Python and GUI tests render: run them under an X server (scripts/test uses Xvfb).
+add_subdirectory(Cxx)
+
+# The plugin as built (generator expressions: ctest gets the real path).
+set(DTIFIBERS_PLUGIN_DIR "$<TARGET_FILE_DIR:DTIFibers>")
+set(DTIFIBERS_PLUGIN "$<TARGET_FILE:DTIFibers>")
+set(DTIFIBERS_TEST_OUTPUT "${CMAKE_BINARY_DIR}/Testing/Temporary")
+file(MAKE_DIRECTORY "${DTIFIBERS_TEST_OUTPUT}")
+
+if (TARGET ParaView::pvpython)
+  add_subdirectory(Python)
+endif ()
+if (PARAVIEW_USE_QT AND TARGET ParaView::paraview)
+  add_subdirectory(XML)
+endif ()
