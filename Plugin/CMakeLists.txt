@@ -1,9 +1,11 @@
-# The DTIFibers plugin: its VTK modules (one per top-level folder) and the server-manager XML.
+# The DTIFibers plugin: its VTK modules (one per top-level folder) and the server-manager XML
+# (one file per proxy, all of Plugin/*.xml).
+file(GLOB server_manager_xml CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.xml")
+list(SORT server_manager_xml)
+
 paraview_add_plugin(DTIFibers
   REQUIRED_ON_SERVER
-  VERSION       "${PROJECT_VERSION}"
-  MODULES       DTIFibers::Filters
-  MODULE_FILES  "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
-  SERVER_MANAGER_XML
-    "${CMAKE_CURRENT_SOURCE_DIR}/DTIPhantom.xml"
-    "${CMAKE_CURRENT_SOURCE_DIR}/DTITensorMeasures.xml")
+  VERSION             "${PROJECT_VERSION}"
+  MODULES             DTIFibers::Filters
+  MODULE_FILES        "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
+  SERVER_MANAGER_XML  ${server_manager_xml})

@@ -52,6 +52,8 @@ def save_slice(source, array_name, file_name, title, map_scalars=True, lut_range
         if lut_range:
             lut.RescaleTransferFunction(*lut_range)
         display.SetScalarBarVisibility(view, True)
+        bar = simple.GetScalarBar(lut, view)
+        bar.TitleColor = bar.LabelColor = [0, 0, 0]
     text = simple.Text(Text=title)
     text_display = simple.Show(text, view)
     text_display.Color = [0, 0, 0]
@@ -84,7 +86,7 @@ fa = array(data, "FA")
 rows.append(("Brain-like, direction colour", data.GetNumberOfPoints(), seconds,
              "FA mean %.2f, %.0f%% of voxels FA > 0.4" % (fa.mean(), 100 * np.mean(fa > 0.4))))
 pictures.append(save_slice(m, "DirectionColor", "brainlike-dec.png",
-                           "Brain-like phantom: |e1| x FA as RGB", map_scalars=False))
+                           "Brain-like phantom: direction colour, abs(e1) x FA as RGB", map_scalars=False))
 pictures.append(save_slice(m, "FA", "brainlike-fa.png", "Brain-like phantom: FA",
                            lut_range=(0, 1)))
 

@@ -1,12 +1,11 @@
 # DTICore: the VTK-free numerical core (Eigen only), shared by the plugin's filters and tested on
-# its own by Testing/Cxx. Static and position-independent so it links into the plugin module.
+# its own by Testing/Cxx. Every DTI*.cxx here belongs to it. Static and position-independent so
+# that it links into the plugin's module.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-add_library(DTICore STATIC
-  DTITensor.cxx
-  DTIEigenSystem.cxx
-  DTIMeasures.cxx
-  DTIPhantom.cxx)
+file(GLOB core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/DTI*.cxx")
+list(SORT core_sources)
+add_library(DTICore STATIC ${core_sources})
 target_include_directories(DTICore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(DTICore PUBLIC Eigen3::Eigen)
 target_compile_features(DTICore PUBLIC cxx_std_17)

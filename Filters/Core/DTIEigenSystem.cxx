@@ -72,7 +72,7 @@ inline void ApplySignConvention(Vector3& v)
   c = a1 > best ? v[1] : c;
   best = a1 > best ? a1 : best;
   c = std::abs(v[2]) > best ? v[2] : c;
-  v *= c < 0.0 ? -1.0 : 1.0;
+  v *= std::copysign(1.0, c); // c != 0 for a unit vector
 }
 
 // Unit vector orthogonal to the unit vector a, from b (meant to be nearly orthogonal to a and
@@ -137,7 +137,12 @@ EigenSolver DefaultEigenSolver()
 EigenSystem ComputeEigenSystem(const Tensor& d, EigenSolver solver)
 {
   EigenSystem out; // zeros, identity frame, status Zero, flags false
-  if (!IsFinite(d))
+  std::uint64_t nonFinite = 0; // IsFinite(d), inlined: all nine entries are checked
+  for (int i = 0; i < 9; ++i)
+  {
+    nonFinite |= static_cast<std::uint64_t>(!FiniteBits(d.data()[i]));
+  }
+  if (nonFinite)
   {
     out.status = EigenStatus::NonFinite;
     return out;
@@ -169,12 +174,26 @@ EigenSystem ComputeEigenSystem(const Tensor& d, EigenSolver solver)
 
   Vector3 ascending;
   Matrix3 q;
-  if (!Solve(a, solver, ascending, q))
+  EigenSolver used = solver;
+  bool solved = Solve(a, used, ascending, q);
+  if (solved && used == EigenSolver::ClosedForm)
+  {
+    // The cubic formula loses accuracy as eps / gap (values) and eps / gap^2 (vectors) when
+    // two eigenvalues approach each other: below kClosedFormGuardGap, redo it iteratively.
+    const double gap = std::min(ascending[2] - ascending[1], ascending[1] - ascending[0]);
+    const double scale = std::max(std::abs(ascending[0]), std::abs(ascending[2]));
+    // Three exactly equal values come from a zero deviatoric part: exact, identity frame.
+    if (gap < kClosedFormGuardGap * scale && ascending[2] != ascending[0])
+    {
+      used = EigenSolver::Iterative;
+      solved = Solve(a, used, ascending, q);
+    }
+  }
+  if (!solved)
   {
     // Not observed for finite input; try the other solver before giving up.
-    const EigenSolver other =
-      solver == EigenSolver::ClosedForm ? EigenSolver::Iterative : EigenSolver::ClosedForm;
-    if (!Solve(a, other, ascending, q))
+    used = used == EigenSolver::ClosedForm ? EigenSolver::Iterative : EigenSolver::ClosedForm;
+    if (!Solve(a, used, ascending, q))
     {
       out.status = EigenStatus::NonFinite;
       return out;
@@ -195,13 +214,26 @@ EigenSystem ComputeEigenSystem(const Tensor& d, EigenSolver solver)
   order(1, 2);
   order(0, 1);
 
-  // Orthonormal, right-handed frame, anchored on the better-determined end of the spectrum:
-  // e1 when l1 - l2 >= l2 - l3, else e3 (Eigen returns unit vectors, so the anchor is kept as
-  // it is). Selections by exact 0/1 blends: the choice is data dependent and would mispredict.
-  const double t = (l[0] - l[1]) >= (l[1] - l[2]) ? 1.0 : 0.0;
-  const Vector3 anchor = t * v[0] + (1.0 - t) * v[2];
-  Vector3 e2 = OrthogonalUnit(anchor, v[1]);
-  Vector3 e1 = t * anchor + (1.0 - t) * e2.cross(anchor); // e1 = e2 x e3 when anchored on e3
+  // Orthonormal, right-handed frame. The QR iteration returns vectors orthonormal to rounding;
+  // the closed form does not (its third vector is a cross product of two that need not be
+  // orthogonal), so there e2 is re-orthogonalized against the better-determined end of the
+  // spectrum: e1 when l1 - l2 >= l2 - l3, else e3 (Eigen returns unit vectors, so the anchor is
+  // kept as it is). Selections by exact 0/1 blends: the choice is data dependent and branches
+  // would mispredict.
+  Vector3 e1 = v[0];
+  Vector3 e2 = v[1];
+  if (used == EigenSolver::ClosedForm)
+  {
+    const double t = (l[0] - l[1]) >= (l[1] - l[2]) ? 1.0 : 0.0;
+    const Vector3 anchor = t * v[0] + (1.0 - t) * v[2];
+    // Eigen 3.4 computes the middle vector as a normalized cross product of the other two, so
+    // it is already orthogonal to the anchor; re-orthogonalize only if it is not.
+    if (!(std::abs(anchor.dot(e2)) <= 4.0 * DBL_EPSILON))
+    {
+      e2 = OrthogonalUnit(anchor, e2);
+    }
+    e1 = t * anchor + (1.0 - t) * e2.cross(anchor); // e1 = e2 x e3 when anchored on e3
+  }
   ApplySignConvention(e1);
   ApplySignConvention(e2);
   out.vectors.col(0) = e1;

@@ -1,21 +1,29 @@
 // DTIEigenSystem.h: eigen-analysis of a symmetric 3x3 tensor.
 //
-// Contract (tested in Testing/Cxx/TestEigenSystem.cxx):
+// Contract (tested in Testing/Cxx/TestEigenSystem.cxx; accuracy measured in
+// docs/eigen-solver-accuracy.md):
 // - values: lambda1 >= lambda2 >= lambda3 (signed; negative eigenvalues are kept here, the
 //   measures in DTIMeasures.h decide how to treat them);
-// - vectors: columns e1, e2, e3, orthonormal and right-handed (det = +1). Signs are
+// - vectors: columns e1, e2, e3, orthonormal and right-handed (det = +1), to rounding. Signs are
 //   deterministic: the component of e1 (and of e2) with the largest magnitude is positive
-//   (the first such component on ties), and e3 = e1 x e2;
-// - a non-finite input (NaN or Inf in any entry) gives status NonFinite, values 0 and the
-//   identity frame; nothing non-finite is ever returned;
+//   (the first such component on exact ties), and e3 = e1 x e2;
+// - only the upper triangle of D is used for the analysis, but a non-finite input (NaN or Inf in
+//   any of the nine entries) gives status NonFinite, values 0 and the identity frame; nothing
+//   non-finite is ever returned (eigenvalues of tensors with entries beyond DBL_MAX / 3 saturate
+//   at +-DBL_MAX instead of overflowing);
 // - the zero tensor gives status Zero, values 0 and the identity frame;
 // - e1Defined / e3Defined say whether e1 (resp. e3) is determined by the tensor: false when the
-//   relative gap (lambda1 - lambda2) / max|lambda| (resp. lambda2 - lambda3) is at or below
-//   kDegenerateGap. The frame returned is still orthonormal and right-handed; in a degenerate
-//   eigenspace its vectors are some valid basis of it (residual |D e - lambda e| stays at
-//   rounding level), not a particular one.
-// - The analysis is scale invariant: D is divided by its largest |entry| before solving, so
-//   entries from 1e-300 to 1e300 give the same directions and relative accuracy.
+//   relative gap (lambda1 - lambda2) / max|lambda| (resp. lambda2 - lambda3) of the computed
+//   eigenvalues is at or below kDegenerateGap. The frame returned is still orthonormal and
+//   right-handed; in a degenerate eigenspace its vectors are some valid basis of it (residual
+//   |D e - lambda e| stays at rounding level), not a particular one. An eigenvector whose
+//   relative gap g is above kDegenerateGap has an angle error of about eps / g (up to ~3 eps / g
+//   measured): about 1e-6 rad at the threshold itself;
+// - the analysis is scale invariant: D is multiplied by 2^-k, the power of two that brings its
+//   largest |entry| into [0.5, 1), before solving. That scaling is exact, so D and 2^j D give
+//   bit-identical frames, and entries from 1e-300 to 1e300 give the same directions and
+//   relative accuracy (subnormal entries below ~1e-308 carry fewer significant digits);
+// - no heap allocation; safe to call concurrently.
 #pragma once
 
 #include "DTITensor.h"
@@ -24,8 +32,18 @@ namespace dti
 {
 enum class EigenSolver
 {
-  Iterative,  ///< Eigen::SelfAdjointEigenSolver::compute (tridiagonal QR)
-  ClosedForm  ///< Eigen::SelfAdjointEigenSolver::computeDirect (trigonometric cubic roots)
+  /// Eigen::SelfAdjointEigenSolver::compute (Householder tridiagonalization + implicit QR):
+  /// backward stable, angle errors ~eps / gap.
+  Iterative,
+  /// Eigen::SelfAdjointEigenSolver::computeDirect (trigonometric roots of the characteristic
+  /// cubic, eigenvectors from cross products), about 1.6-2x faster on DTI-like tensors. Its
+  /// errors grow as ~eps / g (values) and ~eps / g^2 (vectors) as a relative gap g closes, and
+  /// the plain formula returns meaningless pair vectors below g ~ 1e-7 while the computed gap
+  /// still reads ~1e-8 (so the degeneracy flags would be wrong). Therefore tensors whose
+  /// smallest computed relative gap is below kClosedFormGuardGap (and that are not exactly
+  /// isotropic) are handed to the Iterative solver; with that guard the closed form's angle
+  /// errors stay below ~3e-11 rad and the contract above holds for both solvers.
+  ClosedForm
 };
 
 enum class EigenStatus
@@ -37,6 +55,11 @@ enum class EigenStatus
 
 /// Relative eigenvalue gap at or below which an eigenvector is reported as undefined.
 constexpr double kDegenerateGap = 1e-10;
+
+/// EigenSolver::ClosedForm hands a tensor to the Iterative solver when its smallest relative
+/// eigenvalue gap is below this (see EigenSolver::ClosedForm): the closed form's vector error,
+/// ~3e-17 / g^2 rad, is then at most ~3e-11 rad.
+constexpr double kClosedFormGuardGap = 1e-3;
 
 struct EigenSystem
 {

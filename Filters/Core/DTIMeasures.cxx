@@ -9,6 +9,7 @@
 #include "DTIMeasures.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <utility>
 
@@ -50,7 +51,8 @@ Measures ComputeMeasures(const Vector3& sortedEigenvalues)
   r.md = (l1 + l2 + l3) / 3.0;
   if (!std::isfinite(r.md))
   {
-    r.md = l1 / 3.0 + l2 / 3.0 + l3 / 3.0; // entries near DBL_MAX
+    // Eigenvalues near DBL_MAX: the mean of finite values is finite, round-off aside.
+    r.md = std::min(std::max(l1 / 3.0 + l2 / 3.0 + l3 / 3.0, -DBL_MAX), DBL_MAX);
   }
   r.nonPositive = l3 < 0.0;
 

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace dti
 {
@@ -488,30 +487,41 @@ std::uint64_t SplitMix64(std::uint64_t z)
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
 }
-
-/// Uniform in [-1, 1), multiples of 2^-52, from 53 bits of the hash of (key, counter).
-double UniformSigned(std::uint64_t key, std::uint64_t counter)
-{
-  const std::uint64_t h = SplitMix64(key ^ SplitMix64(counter));
-  return static_cast<double>(h >> 11) * 0x1p-52 - 1.0;
-}
 } // namespace
 
+// No contraction of a * b + c into a fused multiply-add in the noise functions below (GCC
+// contracts by default on targets with FMA, e.g. -march=haswell or aarch64, which would change
+// the last bits): GCC through push_options/optimize up to the pop_options after them, clang
+// through the block-scoped pragma DTI_NO_CONTRACTION at the top of each of them, MSVC through
+// fp_contract(off) (its default since Visual Studio 2022 anyway).
 #if defined(__clang__)
-#pragma clang fp contract(off)
+#define DTI_NO_CONTRACTION _Pragma("clang fp contract(off)")
 #elif defined(__GNUC__)
+#define DTI_NO_CONTRACTION
 #pragma GCC push_options
 #pragma GCC optimize("fp-contract=off")
 #elif defined(_MSC_VER)
+#define DTI_NO_CONTRACTION
 #pragma fp_contract(off)
+#else
+#define DTI_NO_CONTRACTION
 #endif
 
 namespace
 {
+/// Uniform in [-1, 1), multiples of 2^-52, from 53 bits of the hash of (key, counter).
+double UniformSigned(std::uint64_t key, std::uint64_t counter)
+{
+  DTI_NO_CONTRACTION
+  const std::uint64_t h = SplitMix64(key ^ SplitMix64(counter));
+  return static_cast<double>(h >> 11) * 0x1p-52 - 1.0;
+}
+
 /// Natural logarithm of s in (0, 1) from basic operations: s = m 2^e, m in [sqrt(1/2), sqrt 2),
 /// log m = 2 atanh(t), t = (m - 1) / (m + 1), |t| < 0.172, series to t^23.
 double PortableLog(double s)
 {
+  DTI_NO_CONTRACTION
   int e = 0;
   double m = std::frexp(s, &e); // exact, m in [0.5, 1)
   if (m < 0.70710678118654752440)
@@ -542,6 +552,7 @@ double PortableLog(double s)
 /// counter-based uniforms; pair j uses counters 2 (64 j + attempt) and that + 1).
 void StandardNormals(std::uint64_t seed, std::uint64_t voxel, double out[6])
 {
+  DTI_NO_CONTRACTION
   const std::uint64_t key = SplitMix64(SplitMix64(seed) ^ voxel);
   for (int j = 0; j < 3; ++j)
   {
@@ -572,6 +583,7 @@ void StandardNormals(std::uint64_t seed, std::uint64_t voxel, double out[6])
 /// The symmetric noise tensor: diagonal N(0, sigma^2), off-diagonal N(0, sigma^2 / 2).
 Tensor NoiseTensor(std::uint64_t seed, std::uint64_t voxel, double sigma)
 {
+  DTI_NO_CONTRACTION
   double z[6];
   StandardNormals(seed, voxel, z);
   const double off = sigma * 0.70710678118654752440;
@@ -587,6 +599,7 @@ Tensor NoiseTensor(std::uint64_t seed, std::uint64_t voxel, double sigma)
 
 Tensor AddNoise(const Tensor& d, const Tensor& n)
 {
+  DTI_NO_CONTRACTION
   Tensor r;
   for (int i = 0; i < 3; ++i)
   {
@@ -599,11 +612,10 @@ Tensor AddNoise(const Tensor& d, const Tensor& n)
 }
 } // namespace
 
-#if defined(__clang__)
-#pragma clang fp contract(on)
-#elif defined(__GNUC__)
+#if !defined(__clang__) && defined(__GNUC__)
 #pragma GCC pop_options
 #endif
+#undef DTI_NO_CONTRACTION
 
 // ---------------------------------------------------------------------------------------------
 

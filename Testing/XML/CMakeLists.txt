@@ -1,15 +1,18 @@
-# XML-driven GUI tests: the paraview client plays recorded Qt events with the plugin loaded and
-# compares the render view with a baseline in Testing/Data/Baseline (looked at before commit).
-set(gui_tests
-  PhantomMeasures)
-foreach (name IN LISTS gui_tests)
+# XML-driven GUI tests: every <Name>.xml here is played back by the paraview client with the
+# plugin loaded, and the render view is compared with Testing/Data/Baseline/GUI<Name>.png
+# (a baseline is committed only after someone looked at it).
+file(GLOB gui_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.xml")
+list(SORT gui_tests)
+foreach (script IN LISTS gui_tests)
+  get_filename_component(name "${script}" NAME_WE)
   add_test(NAME "GUI.${name}"
     COMMAND ParaView::paraview --dr
       "--plugin-search-paths=${DTIFIBERS_PLUGIN_DIR}" --plugins=DTIFibers
       "--test-directory=${DTIFIBERS_TEST_OUTPUT}"
-      "--test-script=${CMAKE_CURRENT_SOURCE_DIR}/${name}.xml"
+      "--test-script=${script}"
       "--test-baseline=${CMAKE_SOURCE_DIR}/Testing/Data/Baseline/GUI${name}.png"
       --test-threshold=10
       --exit)
-  set_tests_properties("GUI.${name}" PROPERTIES TIMEOUT 300 RUN_SERIAL ON)
+  # One paraview client at a time: they share the X server and the settings folder.
+  set_tests_properties("GUI.${name}" PROPERTIES TIMEOUT 600 RESOURCE_LOCK gui)
 endforeach ()
