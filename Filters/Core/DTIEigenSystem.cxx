@@ -1,14 +1,16 @@
 // DTIEigenSystem.cxx: eigen-analysis of a symmetric 3x3 tensor (see DTIEigenSystem.h).
 //
-// Per call: no heap allocation (fixed-size Eigen types only), one Eigen solve, a handful of
-// flops of post-processing. Pipeline:
-//  1. non-finite check on all nine entries -> NonFinite;
+// Per call: no heap allocation (fixed-size Eigen types only), one Eigen solve (two when the
+// closed form's guard hands over), ~30 ns of post-processing. Pipeline:
+//  1. non-finite check on all nine entries -> NonFinite; zero upper triangle -> Zero;
 //  2. the upper triangle is mirrored into a symmetric matrix and multiplied by 2^-e, where 2^e is
 //     the power of two just above max|entry| (so the scaled max is in [0.5, 1)); scaling by a
-//     power of two is exact, so D and 2^k D give bit-identical directions;
-//  3. Eigen solve (Iterative: tridiagonal QR; ClosedForm: trigonometric roots + cross products);
-//  4. descending order, then re-orthonormalization anchored on the better-separated end of the
-//     spectrum (e1 when l1 - l2 >= l2 - l3, else e3), the sign convention, e3 = e1 x e2;
+//     power of two is exact, so D and 2^k D give bit-identical frames;
+//  3. Eigen solve (Iterative: tridiagonal QR; ClosedForm: trigonometric roots + cross products,
+//     redone by the Iterative solver when a relative gap is below kClosedFormGuardGap);
+//  4. descending order; for the closed form, e2 made orthogonal to the better-separated end of
+//     the spectrum (e1 when l1 - l2 >= l2 - l3, else e3) and the other end rebuilt by a cross
+//     product; then the sign convention and e3 = e1 x e2;
 //  5. degeneracy flags from the scaled eigenvalues, eigenvalues scaled back by 2^e (saturating
 //     at +-DBL_MAX instead of overflowing to Inf for entries near DBL_MAX).
 #include "DTIEigenSystem.h"
@@ -130,8 +132,10 @@ inline bool Solve(const Matrix3& a, EigenSolver solver, Vector3& values, Matrix3
 
 EigenSolver DefaultEigenSolver()
 {
-  // Chosen from the measurements in docs/eigen-solver-accuracy.md.
-  return EigenSolver::Iterative;
+  // Chosen from the measurements in docs/eigen-solver-accuracy.md: the guarded closed form is
+  // ~1.9x faster on DTI-like tensors, and its worst angle error (~4e-11 rad) is far below any
+  // DTI noise; near degeneracy it is the Iterative solver.
+  return EigenSolver::ClosedForm;
 }
 
 EigenSystem ComputeEigenSystem(const Tensor& d, EigenSolver solver)

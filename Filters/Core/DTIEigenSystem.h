@@ -17,8 +17,9 @@
 //   eigenvalues is at or below kDegenerateGap. The frame returned is still orthonormal and
 //   right-handed; in a degenerate eigenspace its vectors are some valid basis of it (residual
 //   |D e - lambda e| stays at rounding level), not a particular one. An eigenvector whose
-//   relative gap g is above kDegenerateGap has an angle error of about eps / g (up to ~3 eps / g
-//   measured): about 1e-6 rad at the threshold itself;
+//   relative gap g is above kDegenerateGap has an angle error of about eps / g (up to ~4 eps / g
+//   measured): a few 1e-6 rad at the threshold itself (ClosedForm: the same below
+//   kClosedFormGuardGap, where it hands over, and at most ~4e-11 rad above it);
 // - the analysis is scale invariant: D is multiplied by 2^-k, the power of two that brings its
 //   largest |entry| into [0.5, 1), before solving. That scaling is exact, so D and 2^j D give
 //   bit-identical frames, and entries from 1e-300 to 1e300 give the same directions and
@@ -36,13 +37,13 @@ enum class EigenSolver
   /// backward stable, angle errors ~eps / gap.
   Iterative,
   /// Eigen::SelfAdjointEigenSolver::computeDirect (trigonometric roots of the characteristic
-  /// cubic, eigenvectors from cross products), about 1.6-2x faster on DTI-like tensors. Its
-  /// errors grow as ~eps / g (values) and ~eps / g^2 (vectors) as a relative gap g closes, and
+  /// cubic, eigenvectors from cross products), about 1.9x faster on DTI-like tensors. Its errors
+  /// grow as ~0.2 eps / g (values) and ~4e-17 / g^2 rad (vectors) as a relative gap g closes:
   /// the plain formula returns meaningless pair vectors below g ~ 1e-7 while the computed gap
   /// still reads ~1e-8 (so the degeneracy flags would be wrong). Therefore tensors whose
   /// smallest computed relative gap is below kClosedFormGuardGap (and that are not exactly
   /// isotropic) are handed to the Iterative solver; with that guard the closed form's angle
-  /// errors stay below ~3e-11 rad and the contract above holds for both solvers.
+  /// errors stay below ~4e-11 rad and the contract above holds for both solvers.
   ClosedForm
 };
 
@@ -58,7 +59,7 @@ constexpr double kDegenerateGap = 1e-10;
 
 /// EigenSolver::ClosedForm hands a tensor to the Iterative solver when its smallest relative
 /// eigenvalue gap is below this (see EigenSolver::ClosedForm): the closed form's vector error,
-/// ~3e-17 / g^2 rad, is then at most ~3e-11 rad.
+/// ~4e-17 / g^2 rad, is then at most ~4e-11 rad.
 constexpr double kClosedFormGuardGap = 1e-3;
 
 struct EigenSystem

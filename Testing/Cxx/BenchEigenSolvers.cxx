@@ -3,6 +3,7 @@
 // A standalone program (no gtest). Build it in Release (-O2); run it without arguments:
 //   BenchEigenSolvers            (full run, ~1e6 random samples)
 //   BenchEigenSolvers --quick    (10x fewer samples, for a smoke test)
+//   BenchEigenSolvers --timing   (the timing table only)
 // It prints Markdown tables that docs/eigen-solver-accuracy.md copies.
 //
 // Ground truth is the construction: a random rotation R (from a random unit quaternion) and
@@ -112,7 +113,7 @@ const char* Name(Variant v)
     case Variant::Iterative:
       return "Iterative";
     case Variant::ClosedForm:
-      return "ClosedForm";
+      return "ClosedForm (guarded)";
     case Variant::RawCompute:
       return "raw compute()";
     case Variant::RawDirect:
@@ -156,6 +157,10 @@ inline Result Run(Variant v, const dti::Tensor& d)
     r.values[i] = es.eigenvalues()[2 - i];
     r.vectors.col(i) = es.eigenvectors().col(2 - i);
   }
+  // The flags the wrapper's rule would give these values.
+  const double maxAbs = std::max(std::abs(r.values[0]), std::abs(r.values[2]));
+  r.e1Defined = r.values[0] - r.values[1] > dti::kDegenerateGap * maxAbs;
+  r.e3Defined = r.values[1] - r.values[2] > dti::kDegenerateGap * maxAbs;
   return r;
 }
 
@@ -244,11 +249,17 @@ std::string Sci(double v)
 // Timing
 volatile double gSink = 0.0;
 
+struct Timing
+{
+  double median;
+  double min;
+};
+
 template <class F>
-double TimeNs(const std::vector<dti::Tensor>& set, F&& f, int repetitions = 15)
+Timing TimeNs(const std::vector<dti::Tensor>& set, F&& f, int repetitions = 21)
 {
   double acc = 0.0;
-  for (int w = 0; w < 2; ++w) // warm-up
+  for (int w = 0; w < 3; ++w) // warm-up
   {
     for (const dti::Tensor& d : set)
     {
@@ -268,11 +279,11 @@ double TimeNs(const std::vector<dti::Tensor>& set, F&& f, int repetitions = 15)
       static_cast<double>(set.size()));
   }
   gSink = gSink + acc;
-  std::nth_element(ns.begin(), ns.begin() + static_cast<std::ptrdiff_t>(ns.size() / 2), ns.end());
-  return ns[ns.size() / 2];
+  std::sort(ns.begin(), ns.end());
+  return { ns[ns.size() / 2], ns.front() };
 }
 
-double TimeVariant(Variant v, const std::vector<dti::Tensor>& set)
+Timing TimeVariant(Variant v, const std::vector<dti::Tensor>& set)
 {
   return TimeNs(set, [v](const dti::Tensor& d) {
     const Result r = Run(v, d);
@@ -285,16 +296,37 @@ double TimeVariant(Variant v, const std::vector<dti::Tensor>& set)
 std::string CpuModel()
 {
   std::ifstream in("/proc/cpuinfo");
-  std::string line;
+  std::string line, model = "unknown", family, number, mhz;
+  int cpus = 0;
+  auto value = [](const std::string& l) {
+    const std::size_t colon = l.find(':');
+    return colon == std::string::npos ? std::string() : l.substr(colon + 2);
+  };
   while (std::getline(in, line))
   {
-    if (line.rfind("model name", 0) == 0)
+    if (line.rfind("processor", 0) == 0)
     {
-      const std::size_t colon = line.find(':');
-      return colon == std::string::npos ? line : line.substr(colon + 2);
+      ++cpus;
+    }
+    else if (line.rfind("model name", 0) == 0 && cpus == 1)
+    {
+      model = value(line);
+    }
+    else if (line.rfind("cpu family", 0) == 0 && cpus == 1)
+    {
+      family = value(line);
+    }
+    else if (line.rfind("model\t", 0) == 0 && cpus == 1)
+    {
+      number = value(line);
+    }
+    else if (line.rfind("cpu MHz", 0) == 0 && cpus == 1)
+    {
+      mhz = value(line);
     }
   }
-  return "unknown";
+  return model + " (family " + family + ", model " + number + ", " + mhz + " MHz), " +
+    std::to_string(cpus) + " logical CPUs";
 }
 
 std::string Flags()
@@ -372,10 +404,12 @@ void TableRandom(int samples)
               "all-3 max | gap-normalized max | eigenvalue rel. err. max | orthonormality max | "
               "residual max |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  int guarded = 0;
   for (Variant v : kVariants)
   {
     std::mt19937_64 rng(12345);
     Stat e1, all, norm, val, orth, res;
+    guarded = 0;
     for (int n = 0; n < samples; ++n)
     {
       const Truth t = RandomDti(rng);
@@ -385,6 +419,7 @@ void TableRandom(int samples)
       const LD lmax = t.l[0];
       const LD g12 = (t.l[0] - t.l[1]) / lmax, g23 = (t.l[1] - t.l[2]) / lmax;
       const LD gap[3] = { g12, std::min(g12, g23), g23 };
+      guarded += std::min(g12, g23) < LD(dti::kClosedFormGuardGap);
       LD worst = 0, worstNorm = 0;
       for (int i = 0; i < 3; ++i)
       {
@@ -403,6 +438,9 @@ void TableRandom(int samples)
       norm.Max(), Sci(val.Max()).c_str(), Sci(orth.Max()).c_str(), Sci(res.Max()).c_str());
     std::fflush(stdout);
   }
+  std::printf("\n%d of %d samples (%.2f%%) have a relative gap below kClosedFormGuardGap = %.0e, "
+              "where ClosedForm (guarded) hands over to Iterative.\n",
+    guarded, samples, 100.0 * guarded / samples, dti::kClosedFormGuardGap);
 }
 
 void TableNearDegenerate(int samples)
@@ -420,7 +458,8 @@ void TableNearDegenerate(int samples)
                 "floor is the input rounding, ~eps/g); `pair vs exact` = the same vs the exact "
                 "eigenvectors of the rounded double input (long double reference): the solver's "
                 "own error. `defined` = share of samples with the pair's flag (e3Defined / "
-                "e1Defined) true.\n\n");
+                "e1Defined) true (for the raw variants: the wrapper's rule applied to their "
+                "eigenvalues).\n\n");
     std::printf("| g | solver | sep max | sep p99 | pair max | pair median | pair vs exact max | "
                 "eigenvalue rel. err. max | orthonormality max | residual max | defined |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -450,14 +489,13 @@ void TableNearDegenerate(int samples)
           res.Add(e.residual);
           defined += prolate ? r.e3Defined : r.e1Defined;
         }
-        const bool raw = v == Variant::RawCompute || v == Variant::RawDirect;
         char def[16];
         std::snprintf(def, sizeof def, "%.0f%%", 100.0 * defined / samples);
         std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
           Sci(static_cast<double>(g)).c_str(), Name(v), Sci(sep.Max()).c_str(),
           Sci(sep.Quantile(0.99)).c_str(), Sci(pair.Max()).c_str(),
           Sci(pair.Quantile(0.5)).c_str(), Sci(pairRef.Max()).c_str(), Sci(val.Max()).c_str(),
-          Sci(orth.Max()).c_str(), Sci(res.Max()).c_str(), raw ? "n/a" : def);
+          Sci(orth.Max()).c_str(), Sci(res.Max()).c_str(), def);
         std::fflush(stdout);
       }
     }
@@ -520,9 +558,9 @@ void TableTiming()
 {
   constexpr int kSet = 4096;
   std::printf("\n### Time per decomposition\n\n");
-  std::printf("Median of 15 timed passes (after 2 warm-up passes) over a set of %d tensors "
-              "(fits in L2), std::chrono::steady_clock; every output feeds a checksum so nothing "
-              "is optimized away. ns per tensor.\n\n",
+  std::printf("ns per tensor: median (min) of 21 timed passes, after 3 warm-up passes, over a "
+              "set of %d tensors (fits in L2), std::chrono::steady_clock; every output feeds a "
+              "checksum so nothing is optimized away.\n\n",
     kSet);
   struct Set
   {
@@ -580,7 +618,8 @@ void TableTiming()
     std::printf("| %s |", s.name);
     for (Variant v : kVariants)
     {
-      std::printf(" %.1f |", TimeVariant(v, s.tensors));
+      const Timing t = TimeVariant(v, s.tensors);
+      std::printf(" %.0f (%.0f) |", t.median, t.min);
       std::fflush(stdout);
     }
     std::vector<dti::Tensor> values;
@@ -590,11 +629,11 @@ void TableTiming()
       t.col(0) = dti::ComputeEigenSystem(d, dti::EigenSolver::Iterative).values;
       values.push_back(t);
     }
-    const double m = TimeNs(values, [](const dti::Tensor& t) {
+    const Timing m = TimeNs(values, [](const dti::Tensor& t) {
       const dti::Measures ms = dti::ComputeMeasures(t.col(0));
       return ms.fa + ms.cl + ms.normalized[2];
     });
-    std::printf(" %.1f |\n", m);
+    std::printf(" %.0f (%.0f) |\n", m.median, m.min);
     std::fflush(stdout);
   }
 }
@@ -603,6 +642,7 @@ void TableTiming()
 int main(int argc, char** argv)
 {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const bool timingOnly = argc > 1 && std::strcmp(argv[1], "--timing") == 0;
   const int randomSamples = quick ? 100000 : 1000000;
   const int degenerateSamples = quick ? 2000 : 20000;
   const int scaleSamples = quick ? 2000 : 20000;
@@ -630,6 +670,11 @@ int main(int argc, char** argv)
   std::fflush(stdout);
 
   TableTiming();
+  if (timingOnly)
+  {
+    std::printf("\n(checksum %g)\n", static_cast<double>(gSink));
+    return 0;
+  }
   TableRandom(randomSamples);
   TableNearDegenerate(degenerateSamples);
   TableScale(scaleSamples);

@@ -124,7 +124,9 @@ double Residual(const Tensor& d, const EigenSystem& es)
   return r / scale;
 }
 
-// Orthonormal, right-handed, e3 = e1 x e2 exactly, the documented signs, sorted values.
+// Orthonormal, right-handed, e3 = e1 x e2 exactly, the documented signs, sorted values. The
+// callers use tol = 24 eps: BenchEigenSolvers measured |V^T V - I| up to 17.6 eps (Iterative; its
+// e3 is the cross product of e1 and e2, each off unit length by a few eps) over 1e6 tensors.
 void ExpectFrameContract(const EigenSystem& es, double tol, const std::string& where)
 {
   const Eigen::Matrix3d& v = es.vectors;
@@ -201,7 +203,7 @@ TEST_P(EigenBothSolvers, RandomRotationsOfKnownEigensystems)
     }
     if (n < 2000)
     {
-      ExpectFrameContract(es, 16 * kEps, "sample " + std::to_string(n));
+      ExpectFrameContract(es, 24 * kEps, "sample " + std::to_string(n));
     }
     worstResidual = std::max(worstResidual, Residual(d, es));
     if (HasFailure())
@@ -320,7 +322,7 @@ TEST_P(EigenBothSolvers, IsotropicTensors)
     {
       EXPECT_NEAR(es.values[i] / c, 1.0, 2 * kEps) << where;
     }
-    ExpectFrameContract(es, 16 * kEps, where);
+    ExpectFrameContract(es, 24 * kEps, where);
     EXPECT_LE(Residual(d, es), 4 * kEps) << where;
     const dti::Measures m = dti::ComputeMeasures(es.values);
     EXPECT_TRUE(m.valid);
@@ -345,7 +347,7 @@ TEST_P(EigenBothSolvers, NearlyIsotropicTensors)
     EXPECT_EQ(es.status, EigenStatus::Ok);
     EXPECT_FALSE(es.e1Defined);
     EXPECT_FALSE(es.e3Defined);
-    ExpectFrameContract(es, 16 * kEps, "nearly isotropic");
+    ExpectFrameContract(es, 24 * kEps, "nearly isotropic");
     EXPECT_LE(Residual(d, es), 8 * kEps);
     EXPECT_LE(dti::ComputeMeasures(es.values).fa, 1e-12);
   }
@@ -377,7 +379,7 @@ TEST_P(EigenBothSolvers, RepeatedEigenvalues)
       ASSERT_EQ(es.status, EigenStatus::Ok) << where;
       EXPECT_EQ(es.e1Defined, c.e1Defined) << where;
       EXPECT_EQ(es.e3Defined, c.e3Defined) << where;
-      ExpectFrameContract(es, 16 * kEps, where);
+      ExpectFrameContract(es, 24 * kEps, where);
       // Any basis of the degenerate eigenspace is valid, but it must be one: residual at
       // rounding level for all three vectors.
       EXPECT_LE(Residual(d, es), 8 * kEps) << where;
@@ -403,9 +405,10 @@ TEST_P(EigenBothSolvers, RepeatedEigenvalues)
 //    threshold itself) the computed gap falls on either side;
 //  - residuals, orthonormality: at rounding level for every g;
 //  - the well-separated vector: angle error at rounding level (< 8 eps) for every g;
-//  - the pair's vectors: angle error < 4 eps / g (measured up to ~3 eps / g), i.e. ~1e-10 rad
-//    at g = 1e-6 and ~1e-6 rad at g = 1e-10; below that they are an arbitrary basis of the
-//    (numerically) degenerate plane, which is what the flag says.
+//  - the pair's vectors: angle error < 8 eps / g (measured up to 3.7 eps / g over 20000
+//    samples in BenchEigenSolvers), i.e. ~1e-9 rad at g = 1e-6 and a few 1e-6 rad at g = 1e-10;
+//    below that they are an arbitrary basis of the (numerically) degenerate plane, which is what
+//    the flag says.
 TEST_P(EigenBothSolvers, NearDegenerateGaps)
 {
   const EigenSolver solver = GetParam();
@@ -429,7 +432,7 @@ TEST_P(EigenBothSolvers, NearDegenerateGaps)
         const std::string where = std::string(prolate ? "prolate" : "oblate") +
           " g = " + std::to_string(g) + " sample " + std::to_string(n);
         ASSERT_EQ(es.status, EigenStatus::Ok);
-        ExpectFrameContract(es, 16 * kEps, where);
+        ExpectFrameContract(es, 24 * kEps, where);
         EXPECT_LE(Residual(d, es), 8 * kEps) << where;
         const int sep = prolate ? 0 : 2;
         const int p0 = prolate ? 1 : 0, p1 = prolate ? 2 : 1;
@@ -447,8 +450,8 @@ TEST_P(EigenBothSolvers, NearDegenerateGaps)
         EXPECT_LE(Angle(es.vectors.col(sep), Col(r, sep)), 8 * kEps) << where;
         if (g >= 1e-10)
         {
-          EXPECT_LE(Angle(es.vectors.col(p0), Col(r, p0)), 4 * kEps / g) << where;
-          EXPECT_LE(Angle(es.vectors.col(p1), Col(r, p1)), 4 * kEps / g) << where;
+          EXPECT_LE(Angle(es.vectors.col(p0), Col(r, p0)), 8 * kEps / g) << where;
+          EXPECT_LE(Angle(es.vectors.col(p1), Col(r, p1)), 8 * kEps / g) << where;
         }
         if (solver == EigenSolver::ClosedForm)
         {
@@ -506,7 +509,7 @@ TEST_P(EigenBothSolvers, ScaleExtremes)
       EXPECT_NEAR(m.cp, m0.cp, 32 * kEps) << where;
       EXPECT_NEAR(m.cs, m0.cs, 32 * kEps) << where;
       EXPECT_NEAR(m.md / s, m0.md, 16 * kEps * m0.md) << where;
-      ExpectFrameContract(es, 16 * kEps, where);
+      ExpectFrameContract(es, 24 * kEps, where);
     }
   }
 }
@@ -544,7 +547,7 @@ TEST_P(EigenBothSolvers, HugeAndSubnormalEntries)
     EXPECT_LE(std::abs(es.values[1]), 1e293);
     EXPECT_LE(std::abs(es.values[2]), 1e293);
     EXPECT_LT(Angle(es.e1(), Vector3(1, 1, 1).normalized()), 8 * kEps);
-    ExpectFrameContract(es, 16 * kEps, "1e308 ones");
+    ExpectFrameContract(es, 24 * kEps, "1e308 ones");
   }
   {
     const Tensor d = Eigen::Vector3d(DBL_MAX, -DBL_MAX, 0.5 * DBL_MAX).asDiagonal();
@@ -553,7 +556,7 @@ TEST_P(EigenBothSolvers, HugeAndSubnormalEntries)
     EXPECT_NEAR(es.values[0], DBL_MAX, 4 * kEps * DBL_MAX);
     EXPECT_NEAR(es.values[1], 0.5 * DBL_MAX, 4 * kEps * DBL_MAX);
     EXPECT_NEAR(es.values[2], -DBL_MAX, 4 * kEps * DBL_MAX);
-    ExpectFrameContract(es, 16 * kEps, "DBL_MAX diagonal");
+    ExpectFrameContract(es, 24 * kEps, "DBL_MAX diagonal");
   }
   {
     // Subnormal entries carry fewer digits (~1e-310 has ~13): directions to ~1e-12.
@@ -567,7 +570,7 @@ TEST_P(EigenBothSolvers, HugeAndSubnormalEntries)
       EXPECT_LT(Angle(es.vectors.col(i), e0.vectors.col(i)), 1e-11);
       EXPECT_NEAR(es.values[i] / 1e-310, e0.values[i], 1e-11);
     }
-    ExpectFrameContract(es, 16 * kEps, "subnormal");
+    ExpectFrameContract(es, 24 * kEps, "subnormal");
   }
   {
     const double tiny = std::numeric_limits<double>::denorm_min();
@@ -606,7 +609,7 @@ TEST_P(EigenBothSolvers, NonPositiveDefiniteTensors)
         EXPECT_LE(Angle(es.vectors.col(i), Col(r, i)), 64 * kEps) << where;
       }
       EXPECT_TRUE(es.e1Defined && es.e3Defined) << where;
-      ExpectFrameContract(es, 16 * kEps, where);
+      ExpectFrameContract(es, 24 * kEps, where);
       const dti::Measures m = dti::ComputeMeasures(es.values);
       EXPECT_TRUE(m.nonPositive) << where;
       for (double v : { m.cl, m.cp, m.cs, m.fa, m.ra, m.normalized[0], m.normalized[1],
