@@ -103,3 +103,37 @@ class CapturedErrors:
 def finish():
     print("PASSED")
     sys.exit(0)
+
+
+def property_values(proxy):
+    """{property name: value} of every property of a proxy that holds plain values (numbers,
+    strings, enumerations, their lists); proxy-valued properties are left out."""
+    values = {}
+    for name in proxy.ListProperties():
+        data = proxy.GetProperty(name).GetData()
+        if isinstance(data, (list, tuple)):
+            if all(isinstance(v, (int, float, str)) for v in data):
+                values[name] = list(data)
+        elif isinstance(data, (int, float, str)) or data is None:
+            values[name] = data
+    return values
+
+
+def check_state_round_trip(named_proxies, path):
+    """Saves a .pvsm state, resets the session, loads the state back and asserts that every
+    plain property of every registered proxy (by its pipeline name) has its value again."""
+    before = {name: property_values(proxy) for name, proxy in named_proxies.items()}
+    simple.SaveState(path)
+    simple.ResetSession()
+    load_plugin()
+    simple.LoadState(path)
+    for name, values in before.items():
+        proxy = simple.FindSource(name)
+        if proxy is None:
+            raise AssertionError("state round trip: %s is missing after LoadState" % name)
+        after = property_values(proxy)
+        for prop, value in values.items():
+            if after.get(prop) != value:
+                raise AssertionError("state round trip: %s.%s was %r, is %r"
+                                     % (name, prop, value, after.get(prop)))
+        print("ok  state round trip restores %d properties of %s" % (len(values), name))
