@@ -8,6 +8,11 @@ set(DTIFIBERS_PLUGIN "$<TARGET_FILE:DTIFibers>")
 set(DTIFIBERS_TEST_OUTPUT "${CMAKE_BINARY_DIR}/Testing/Temporary")
 file(MAKE_DIRECTORY "${DTIFIBERS_TEST_OUTPUT}")
 
+# The property reference in docs/ is generated from Plugin/*.xml: it must be current, and every
+# proxy and property must carry a documentation string.
+add_test(NAME Docs.PropertyReference
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/scripts/property_reference.py" --check)
+
 if (TARGET ParaView::pvpython)
   add_subdirectory(Python)
 endif ()
