@@ -7,7 +7,8 @@ DTI_ROOT=$(cd "$(dirname "$0")/.." && pwd)
 DTI_BUILD=${DTI_BUILD:-"$DTI_ROOT/build"}
 
 # Debian 12 packages: ParaView 5.11 and its SDK, the -dev packages of every module that
-# find_package(ParaView) loads (see docs/toolchain.md), the test tools.
+# find_package(ParaView) loads (see docs/building.md), Teem (the NRRD
+# reader's library, and teem-unu to write test files), the test tools.
 DTI_PACKAGES="paraview paraview-dev python3-paraview python3-numpy libeigen3-dev libgtest-dev
 cmake ninja-build g++ qtbase5-dev libqt5svg5-dev qttools5-dev libqt5x11extras5-dev
 libqt5opengl5-dev qtxmlpatterns5-dev-tools libutfcpp-dev libhdf5-mpi-dev libnetcdf-dev
@@ -16,7 +17,7 @@ libgl2ps-dev libgdal-dev libfreetype-dev libavcodec-dev libavformat-dev libavuti
 libswscale-dev libexpat1-dev libboost-dev libdouble-conversion-dev zlib1g-dev libx11-dev
 libxt-dev mpi-default-dev python3-mpi4py libpython3-dev libgl-dev libglu1-mesa-dev libtbb-dev
 libjsoncpp-dev libpugixml-dev libprotobuf-dev libcgns-dev libexodusii-dev libfmt-dev libproj-dev
-xvfb xauth"
+xvfb xauth libteem-dev teem-apps"
 
 dti_install_dependencies() {
   missing=""
