@@ -3,6 +3,17 @@ vtk_module_add_module(DTIFibers::Filters
   CLASSES
     vtkDTIPhantomSource
     vtkDTITensorMeasures
+    vtkDTIFiberTracking
+    vtkDTINrrdReader
+    vtkDTISpiralCurl
+  HEADERS
+    vtkDTIParallel.h
   PRIVATE_CLASSES
     vtkDTITensorArrays)
 vtk_module_link(DTIFibers::Filters PRIVATE DTICore)
+# vtkDTINrrdReader parses NRRD with Teem's nrrd library (Debian libteem-dev). Found by hand:
+# Debian's TeemConfig.cmake imports the library from the package's own build folder.
+find_path(TEEM_INCLUDE_DIR teem/nrrd.h REQUIRED)
+find_library(TEEM_LIBRARY NAMES teem REQUIRED)
+vtk_module_include(DTIFibers::Filters PRIVATE "${TEEM_INCLUDE_DIR}")
+vtk_module_link(DTIFibers::Filters PRIVATE "${TEEM_LIBRARY}")

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
+#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkImageAlgorithm.h>
 
@@ -21,6 +22,9 @@ public:
   static vtkDTIPhantomSource* New();
   vtkTypeMacro(vtkDTIPhantomSource, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
+  vtkDTIThreadedProcessRequestMacro();
 
   enum PatternType
   {

@@ -26,6 +26,12 @@ constexpr const char* kNormalizedEigenvalues = "NormalizedEigenvalues";
 constexpr const char* kMeanDiffusivity = "MeanDiffusivity";
 constexpr const char* kDirectionColor = "DirectionColor";
 constexpr const char* kTensorStatus = "TensorStatus";
+// Fibers (vtkDTIFiberTracking): point and cell arrays.
+constexpr const char* kArcLength = "ArcLength";
+constexpr const char* kFiberId = "FiberId";
+constexpr const char* kSeedId = "SeedId";
+constexpr const char* kLength = "Length";
+constexpr const char* kTerminationReason = "TerminationReason";
 
 /// Values of the TensorStatus array.
 enum TensorStatusValue : unsigned char

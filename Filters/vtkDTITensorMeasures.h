@@ -16,6 +16,7 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
+#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkDataSetAlgorithm.h>
 
@@ -25,6 +26,9 @@ public:
   static vtkDTITensorMeasures* New();
   vtkTypeMacro(vtkDTITensorMeasures, vtkDataSetAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
+  vtkDTIThreadedProcessRequestMacro();
 
   ///@{
   /// "Eigenvalues": l1 >= l2 >= l3 (3 components, signed). Default off.

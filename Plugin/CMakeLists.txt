@@ -5,7 +5,9 @@ list(SORT server_manager_xml)
 
 paraview_add_plugin(DTIFibers
   REQUIRED_ON_SERVER
+  REQUIRED_ON_CLIENT # the representation renders on the client too
   VERSION             "${PROJECT_VERSION}"
-  MODULES             DTIFibers::Filters
+  MODULES             DTIFibers::Filters DTIFibers::Representations
   MODULE_FILES        "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
+                      "${CMAKE_CURRENT_SOURCE_DIR}/../Representations/vtk.module"
   SERVER_MANAGER_XML  ${server_manager_xml})

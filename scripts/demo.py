@@ -90,6 +90,89 @@ pictures.append(save_slice(m, "DirectionColor", "brainlike-dec.png",
 pictures.append(save_slice(m, "FA", "brainlike-fa.png", "Brain-like phantom: FA",
                            lut_range=(0, 1)))
 
+# 2b. Fiber tracking (paper section 3.1, Fig. 5): seed the middle slice of the brain-like
+# phantom, RK4 along e1, FA stop 0.2; fibers coloured by FA.
+track = simple.DTIFiberTracking(Input=brain, SeedingMode="Slice", MaximumLength=30.0)
+start = time.perf_counter()
+fibers = servermanager.Fetch(track)
+seconds = time.perf_counter() - start
+ends = vtk_to_numpy(fibers.GetCellData().GetArray("TerminationReason")).ravel()
+names = [fibers.GetFieldData().GetAbstractArray("TerminationReasonNames").GetValue(i)
+         for i in range(9)]
+common = ", ".join("%s %d" % (names[v], np.sum(ends == v)) for v in np.argsort(-np.bincount(ends, minlength=9))[:3])
+rows.append(("Fiber tracking, slice seeds", fibers.GetNumberOfPoints(), seconds,
+             "%d fibers from %d seeds; ends: %s" % (fibers.GetNumberOfCells(),
+             fibers.GetFieldData().GetArray("NumberOfSeeds").GetValue(0), common)))
+fiber_view = simple.CreateView("RenderView")
+fiber_view.ViewSize = [800, 800]
+fiber_view.UseColorPaletteForBackground = 0
+fiber_view.Background = [1, 1, 1]
+fiber_display = simple.Show(track, fiber_view)
+simple.ColorBy(fiber_display, ("POINTS", "FA"))
+simple.GetColorTransferFunction("FA").RescaleTransferFunction(0.2, 0.8)
+fiber_view.CameraPosition, fiber_view.CameraViewUp = [0, 0, 1], [0, 1, 0]
+simple.ResetCamera(fiber_view)
+path = os.path.join(args.output_dir, "fibers-slice-seeds.png")
+simple.SaveScreenshot(path, fiber_view, ImageResolution=[800, 800])
+pictures.append(path)
+simple.Delete(fiber_view)
+
+# 3. Illuminated Shadowed Lines (paper section 4): a bundle of helices, lit by Eqs. 2-4 and
+# shadowed by the id shadow map, coloured by the local tangent (Fig. 2).
+helices = simple.ProgrammableSource(OutputDataSetType="vtkPolyData", Script="""
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray
+fibers, points = 60, 161
+rng = np.random.default_rng(3)
+t = np.linspace(0, 3 * np.pi, points)
+r = 6 + 2.0 * (rng.random(fibers) - 0.5)
+dz = 3 * (rng.random(fibers) - 0.5)
+ph = 0.4 * (rng.random(fibers) - 0.5)
+xyz = np.stack([r[:, None] * np.cos(t + ph[:, None]), r[:, None] * np.sin(t + ph[:, None]),
+                1.5 * t + dz[:, None]], axis=2).reshape(-1, 3)
+pts = vtkPoints(); pts.SetData(numpy_to_vtk(np.ascontiguousarray(xyz), deep=1))
+cells = vtkCellArray()
+cells.SetData(numpy_to_vtkIdTypeArray(np.arange(0, fibers * points + 1, points, dtype=np.int64), deep=1),
+              numpy_to_vtkIdTypeArray(np.arange(fibers * points, dtype=np.int64), deep=1))
+out = self.GetPolyDataOutput(); out.SetPoints(pts); out.SetLines(cells)
+""")
+lines_view = simple.CreateView("RenderView")
+lines_view.ViewSize = [800, 800]
+lines_view.OrientationAxesVisibility = 0
+lines_view.UseColorPaletteForBackground = 0
+lines_view.Background = [0.08, 0.08, 0.1]
+lines = simple.Show(helices, lines_view)
+lines.SetRepresentationType("Illuminated Shadowed Lines")
+lines.ColorArrayName = ["POINTS", ""]
+lines.LineWidth, lines.Ambient, lines.Diffuse, lines.Specular = 3, 0.15, 0.75, 0.4
+lines.SpecularPower, lines.TangentColoring, lines.EnableShadows = 20, 1, 1
+lines.ShadowMapSize, lines.ShadowStrength = 4096, 0.7
+lines_view.CameraPosition, lines_view.CameraFocalPoint = [32, -30, 34], [0, 0, 7]
+lines_view.CameraViewUp = [0, 0, 1]
+start = time.perf_counter()
+path = os.path.join(args.output_dir, "illuminated-shadowed-lines.png")
+simple.SaveScreenshot(path, lines_view, ImageResolution=[800, 800])
+lines.UpdatePropertyInformation()
+rows.append(("Illuminated shadowed lines", 60 * 161, time.perf_counter() - start,
+             "%d segments lit + shadowed, %d shadow map(s) of 4096^2 drawn"
+             % (60 * 160, lines.GetProperty("ShadowMapRenderCount").GetData())))
+pictures.append(path)
+simple.Delete(lines_view)
+
+# 4. Spiral curls (paper section 5): Fig. 4(a)-(c) on fibers through the phantoms.
+import demo_curls  # noqa: E402  (scripts/demo_curls.py)
+curl_rows, curl_pictures = demo_curls.fig4_curls(simple, args.output_dir)
+rows += curl_rows
+pictures += curl_pictures
+
+# 5. Real data: SlicerDMRI's helix (DTI NRRD, measurement frame) -> measures -> tracking.
+import demo_nrrd  # noqa: E402  (scripts/demo_nrrd.py)
+nrrd_rows, nrrd_pictures = demo_nrrd.helix_stage(simple, args.output_dir)
+rows += nrrd_rows
+pictures += nrrd_pictures
+
 print()
 print("DTIFibers demo (%s)" % time.strftime("%Y-%m-%d %H:%M"))
 print("%-32s %10s %10s  %s" % ("stage", "points", "seconds", "result"))

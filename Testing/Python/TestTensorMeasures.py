@@ -19,6 +19,11 @@ NAMES = ["Eigenvalues", "E1", "E2", "E3", "FA", "RA", "Cl", "Cp", "Cs",
 
 phantom = simple.DTIPhantom(Pattern=7, Dimensions=[24, 20, 12], NoiseLevel=0.5, NoiseSeed=3)
 
+# The filters run threaded without touching the process-wide vtkSMPTools backend.
+backend = vtkSMPTools.GetBackend()
+dtitest.fetch(simple.DTITensorMeasures(Input=phantom))
+check(vtkSMPTools.GetBackend() == backend, "the SMP backend is still %s after a run" % backend)
+
 # Defaults: only FA is added; nothing else is computed or allocated.
 default = dtitest.fetch(simple.DTITensorMeasures(Input=phantom))
 pd = default.GetPointData()
@@ -64,9 +69,13 @@ check_close("TensorStatus 1 exactly where an eigenvalue < 0", status, (lam[:, 2]
 check(np.any(status == 1), "the noisy phantom has non-positive tensors (%d)" % np.sum(status == 1))
 
 # Thread count: byte-identical output with 1 and 2 threads.
+# Debian's ParaView defaults to the Sequential backend: ask for STDThread explicitly so that
+# "2 threads" really means two.
+check(vtkSMPTools.SetBackend("STDThread"), "the STDThread backend is available")
 outputs = []
 for threads in (1, 2):
     vtkSMPTools.Initialize(threads)
+    check(vtkSMPTools.GetEstimatedNumberOfThreads() == threads, "%d thread(s) in use" % threads)
     m = simple.DTITensorMeasures(Input=phantom, **ALL)
     d = dtitest.fetch(m)
     outputs.append([vtk_to_numpy(d.GetPointData().GetArray(n)).copy() for n in NAMES])

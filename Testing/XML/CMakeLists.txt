@@ -9,6 +9,7 @@ foreach (script IN LISTS gui_tests)
     COMMAND ParaView::paraview --dr
       "--plugin-search-paths=${DTIFIBERS_PLUGIN_DIR}" --plugins=DTIFibers
       "--test-directory=${DTIFIBERS_TEST_OUTPUT}"
+      "--data-directory=${CMAKE_SOURCE_DIR}/Testing/Data" # $PARAVIEW_DATA_ROOT in the scripts
       "--test-script=${script}"
       "--test-baseline=${CMAKE_SOURCE_DIR}/Testing/Data/Baseline/GUI${name}.png"
       --test-threshold=10

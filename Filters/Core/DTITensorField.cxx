@@ -1,0 +1,135 @@
+// DTITensorField.cxx: geometry, storage and validity of TensorGrid (see DTITensorField.h).
+#include "DTITensorField.h"
+
+#include "DTIPrincipalDirection.h"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+
+namespace dti
+{
+bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<double, 3>& origin,
+  const std::array<double, 3>& spacing, const std::array<double, 9>& direction, std::string& why)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    if (dims[a] < 1)
+    {
+      why = "dimension " + std::to_string(a) + " is " + std::to_string(dims[a]) +
+        ": expected at least 1 voxel along every axis";
+      return false;
+    }
+    if (!std::isfinite(spacing[a]) || spacing[a] == 0.0)
+    {
+      why = "spacing " + std::to_string(a) + " is " + std::to_string(spacing[a]) +
+        ": expected a finite, non-zero voxel size";
+      return false;
+    }
+    if (!std::isfinite(origin[a]))
+    {
+      why = "the origin is not finite";
+      return false;
+    }
+  }
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 9; ++i)
+  {
+    if (!std::isfinite(direction[i]))
+    {
+      why = "the direction matrix is not finite";
+      return false;
+    }
+    r(i / 3, i % 3) = direction[i];
+  }
+  const Eigen::Matrix3d m = r * Eigen::Vector3d(spacing[0], spacing[1], spacing[2]).asDiagonal();
+  // Singular (or nearly): relative to the product of the column lengths.
+  const double volume = m.col(0).norm() * m.col(1).norm() * m.col(2).norm();
+  if (!(std::abs(m.determinant()) > 1e-12 * volume))
+  {
+    why = "the direction matrix is singular: expected three independent axis directions";
+    return false;
+  }
+  const std::size_t count =
+    static_cast<std::size_t>(dims[0]) * static_cast<std::size_t>(dims[1]) * dims[2];
+  this->Dims = dims;
+  this->Spacings = spacing;
+  this->Origin = Vector3(origin[0], origin[1], origin[2]);
+  this->IndexToWorldMatrix = m;
+  this->WorldToIndexMatrix = m.inverse();
+  for (int a = 0; a < 3; ++a)
+  {
+    this->CellDims[a] = std::max(dims[a] - 1, 1);
+  }
+  this->Stride = { { dims[0] > 1 ? 1u : 0u, dims[1] > 1 ? static_cast<std::size_t>(dims[0]) : 0u,
+    dims[2] > 1 ? static_cast<std::size_t>(dims[0]) * dims[1] : 0u } };
+  this->Tensors.assign(6 * count, 0.0);
+  this->VoxelOk.assign(count, 1);
+  this->CellOk.assign(static_cast<std::size_t>(this->CellDims[0]) * this->CellDims[1] *
+      this->CellDims[2],
+    1);
+  this->MaskValues.clear();
+  return true;
+}
+
+void TensorGrid::SetTensor(std::size_t voxel, const Tensor& d)
+{
+  double* t = this->Tensors.data() + 6 * voxel;
+  t[0] = d(0, 0);
+  t[1] = d(1, 1);
+  t[2] = d(2, 2);
+  t[3] = 0.5 * (d(0, 1) + d(1, 0));
+  t[4] = 0.5 * (d(1, 2) + d(2, 1));
+  t[5] = 0.5 * (d(0, 2) + d(2, 0));
+}
+
+void TensorGrid::ClassifyVoxels(std::size_t begin, std::size_t end, double negativeTolerance)
+{
+  PrincipalDirection pd;
+  for (std::size_t v = begin; v < end; ++v)
+  {
+    ComputePrincipalDirection(this->Tensors.data() + 6 * v, pd);
+    const double scale = std::max(std::abs(pd.l1), std::abs(pd.l3));
+    this->VoxelOk[v] = pd.finite && !(pd.l3 < -negativeTolerance * scale) ? 1 : 0;
+  }
+}
+
+std::size_t TensorGrid::FinishValidity()
+{
+  std::size_t invalid = 0;
+  for (unsigned char ok : this->VoxelOk)
+  {
+    invalid += ok ? 0 : 1;
+  }
+  const int d[3] = { this->Dims[0] > 1 ? 1 : 0, this->Dims[1] > 1 ? 1 : 0,
+    this->Dims[2] > 1 ? 1 : 0 };
+  std::size_t cell = 0;
+  for (int k = 0; k < this->CellDims[2]; ++k)
+  {
+    for (int j = 0; j < this->CellDims[1]; ++j)
+    {
+      for (int i = 0; i < this->CellDims[0]; ++i, ++cell)
+      {
+        unsigned char ok = 1;
+        if (invalid > 0)
+        {
+          for (int c = 0; c < 8; ++c)
+          {
+            ok &= this->VoxelOk[this->VoxelId(
+              i + (c & 1) * d[0], j + ((c >> 1) & 1) * d[1], k + ((c >> 2) & 1) * d[2])];
+          }
+        }
+        this->CellOk[cell] = ok;
+      }
+    }
+  }
+  return invalid;
+}
+
+double TensorGrid::MinimumSpacing() const
+{
+  return std::min(std::min(std::abs(this->Spacings[0]), std::abs(this->Spacings[1])),
+    std::abs(this->Spacings[2]));
+}
+} // namespace dti

@@ -1,0 +1,203 @@
+// DTITensorField.h: continuous tensor fields for the tracker (paper section 2: trilinear
+// interpolation of the tensor components).
+//
+// Two fields share one interface, so that the tracker (DTITracker.h) is tested on both:
+//   SampleStatus Sample(const Vector3& x, double t[6]) const;   // t: XX YY ZZ XY YZ XZ
+//  - TensorGrid: tensors on an image grid, copied once into contiguous storage (6 doubles per
+//    voxel), with origin, spacing and a 3x3 direction matrix (world = origin + R diag(s) ijk,
+//    as vtkImageData in VTK 9.2). The tensors are taken to be in world coordinates.
+//  - AnalyticTensorField: a closed-form field (tests, benchmarks) on an axis-aligned box: it
+//    separates the integration error from the interpolation error.
+//
+// Domain of a grid: index coordinates in [0, n - 1] along every axis with n >= 2 (the box of the
+// voxel centres: trilinear interpolation is defined there and nowhere else), and within half a
+// voxel of the single layer along an axis with n = 1 (a one-voxel-thick image is a slab). A
+// relative slack of 1e-9 voxel absorbs rounding, so seeds on the boundary and on voxel corners
+// are inside.
+//
+// Validity: a voxel is invalid when an entry is NaN or Inf, or when its smallest eigenvalue is
+// below -tolerance * max|eigenvalue| (non-positive-definite beyond the tolerance). A point whose
+// interpolation cell has an invalid corner samples as Invalid (the tracker stops there), so
+// NaN never enters a fiber. Zero tensors are valid (FA 0: the anisotropy test stops on them).
+// Mask: optional byte per voxel; a point is outside the mask when its nearest voxel is 0.
+#pragma once
+
+#include "DTITensor.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dti
+{
+enum class SampleStatus : std::uint8_t
+{
+  Ok = 0,
+  Outside = 1,     ///< outside the domain
+  Invalid = 2,     ///< the interpolation touches an invalid voxel
+  OutsideMask = 3  ///< the nearest voxel is outside the mask
+};
+
+class TensorGrid
+{
+public:
+  /// Sets the geometry; `direction` is row-major 3x3 (columns are the world directions of the
+  /// i, j, k axes). Returns false with a reason when a dimension is < 1, a spacing is zero or
+  /// not finite, or the direction matrix is singular or not finite. Allocates the tensors
+  /// (zero), the validity flags (valid) and no mask.
+  bool SetGeometry(const std::array<int, 3>& dims, const std::array<double, 3>& origin,
+    const std::array<double, 3>& spacing, const std::array<double, 9>& direction,
+    std::string& why);
+
+  std::size_t VoxelCount() const { return this->Tensors.size() / 6; }
+  const std::array<int, 3>& Dimensions() const { return this->Dims; }
+  const std::array<double, 3>& Spacing() const { return this->Spacings; }
+  std::size_t VoxelId(int i, int j, int k) const
+  {
+    return static_cast<std::size_t>(i) +
+      static_cast<std::size_t>(this->Dims[0]) *
+      (static_cast<std::size_t>(j) + static_cast<std::size_t>(this->Dims[1]) * k);
+  }
+
+  /// Six values per voxel, XX YY ZZ XY YZ XZ, in VTK point order (i fastest).
+  double* TensorData() { return this->Tensors.data(); }
+  void SetTensor(std::size_t voxel, const Tensor& d);
+
+  /// Classifies voxels [begin, end) (thread-safe for disjoint ranges); then call
+  /// FinishValidity once. Voxels start valid, so a grid that is never classified is all valid.
+  void ClassifyVoxels(std::size_t begin, std::size_t end, double negativeTolerance);
+  /// Derives the per-cell flags from the per-voxel ones; returns the number of invalid voxels.
+  std::size_t FinishValidity();
+  bool VoxelValid(std::size_t voxel) const { return this->VoxelOk[voxel] != 0; }
+
+  /// Optional mask, one byte per voxel (non-zero = inside). Empty = no mask.
+  std::vector<unsigned char>& Mask() { return this->MaskValues; }
+  bool HasMask() const { return !this->MaskValues.empty(); }
+
+  Vector3 IndexToWorld(const Vector3& ijk) const { return this->Origin + this->IndexToWorldMatrix * ijk; }
+  Vector3 WorldToIndex(const Vector3& x) const { return this->WorldToIndexMatrix * (x - this->Origin); }
+  /// Smallest spacing (mm): the voxel size that step sizes given in voxels are multiplied by.
+  double MinimumSpacing() const;
+
+  /// Trilinear interpolation of the six components at world point x.
+  inline SampleStatus Sample(const Vector3& x, double t[6]) const;
+
+private:
+  std::array<int, 3> Dims{ { 0, 0, 0 } };
+  std::array<double, 3> Spacings{ { 1, 1, 1 } };
+  Vector3 Origin = Vector3::Zero();
+  Eigen::Matrix3d IndexToWorldMatrix = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d WorldToIndexMatrix = Eigen::Matrix3d::Identity();
+  std::array<int, 3> CellDims{ { 0, 0, 0 } };
+  std::array<std::size_t, 3> Stride{ { 0, 0, 0 } }; ///< 0 along one-voxel axes
+  std::vector<double> Tensors;
+  std::vector<unsigned char> VoxelOk;
+  std::vector<unsigned char> CellOk;
+  std::vector<unsigned char> MaskValues;
+};
+
+/// A closed-form field on the box [lower, upper]; `mask` (optional) says which points are in.
+struct AnalyticTensorField
+{
+  std::function<Tensor(const Vector3&)> tensor;
+  Vector3 lower = Vector3::Constant(-1e300);
+  Vector3 upper = Vector3::Constant(1e300);
+  std::function<bool(const Vector3&)> mask;
+
+  SampleStatus Sample(const Vector3& x, double t[6]) const
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      if (!(x[a] >= this->lower[a] && x[a] <= this->upper[a]))
+      {
+        return SampleStatus::Outside;
+      }
+    }
+    if (this->mask && !this->mask(x))
+    {
+      return SampleStatus::OutsideMask;
+    }
+    const Tensor d = this->tensor(x);
+    t[0] = d(0, 0);
+    t[1] = d(1, 1);
+    t[2] = d(2, 2);
+    t[3] = 0.5 * (d(0, 1) + d(1, 0));
+    t[4] = 0.5 * (d(1, 2) + d(2, 1));
+    t[5] = 0.5 * (d(0, 2) + d(2, 0));
+    return SampleStatus::Ok;
+  }
+};
+
+inline SampleStatus TensorGrid::Sample(const Vector3& x, double t[6]) const
+{
+  constexpr double slack = 1e-9;
+  const Vector3 ijk = this->WorldToIndexMatrix * (x - this->Origin);
+  int base[3];
+  double f[3];
+  int nearest[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double u = ijk[a];
+    const int n = this->Dims[a];
+    if (n == 1)
+    {
+      if (!(std::abs(u) <= 0.5 + slack))
+      {
+        return SampleStatus::Outside;
+      }
+      base[a] = 0;
+      f[a] = 0.0;
+      nearest[a] = 0;
+      continue;
+    }
+    const double top = static_cast<double>(n - 1);
+    if (!(u >= -slack * top && u <= top * (1.0 + slack)))
+    {
+      return SampleStatus::Outside; // also NaN positions
+    }
+    const double c = std::min(std::max(u, 0.0), top);
+    const int b = std::min(static_cast<int>(c), n - 2);
+    base[a] = b;
+    f[a] = c - b;
+    nearest[a] = b + (f[a] >= 0.5 ? 1 : 0);
+  }
+  const std::size_t cell = static_cast<std::size_t>(base[0]) +
+    static_cast<std::size_t>(this->CellDims[0]) *
+      (static_cast<std::size_t>(base[1]) + static_cast<std::size_t>(this->CellDims[1]) * base[2]);
+  if (!this->CellOk[cell])
+  {
+    return SampleStatus::Invalid;
+  }
+  if (!this->MaskValues.empty() &&
+    !this->MaskValues[this->VoxelId(nearest[0], nearest[1], nearest[2])])
+  {
+    return SampleStatus::OutsideMask;
+  }
+  const double* p = this->Tensors.data() + 6 * this->VoxelId(base[0], base[1], base[2]);
+  const std::size_t si = 6 * this->Stride[0], sj = 6 * this->Stride[1], sk = 6 * this->Stride[2];
+  const double fx = f[0], fy = f[1], fz = f[2];
+  const double gx = 1.0 - fx, gy = 1.0 - fy, gz = 1.0 - fz;
+  const double w000 = gx * gy * gz, w100 = fx * gy * gz, w010 = gx * fy * gz, w110 = fx * fy * gz;
+  const double w001 = gx * gy * fz, w101 = fx * gy * fz, w011 = gx * fy * fz, w111 = fx * fy * fz;
+  const double* p000 = p;
+  const double* p100 = p + si;
+  const double* p010 = p + sj;
+  const double* p110 = p + si + sj;
+  const double* p001 = p + sk;
+  const double* p101 = p + si + sk;
+  const double* p011 = p + sj + sk;
+  const double* p111 = p + si + sj + sk;
+  for (int c = 0; c < 6; ++c)
+  {
+    t[c] = w000 * p000[c] + w100 * p100[c] + w010 * p010[c] + w110 * p110[c] + w001 * p001[c] +
+      w101 * p101[c] + w011 * p011[c] + w111 * p111[c];
+  }
+  return SampleStatus::Ok;
+}
+} // namespace dti

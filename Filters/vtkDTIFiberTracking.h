@@ -1,0 +1,199 @@
+/**
+ * @class vtkDTIFiberTracking
+ * @brief Streamline tractography along e1 of a trilinearly interpolated tensor field (paper
+ * sections 2 and 3.1): one polyline per seed.
+ *
+ * Input 0: vtkImageData with a tensor point array of 9 (row-major) or 6 (XX YY ZZ XY YZ XZ)
+ * components (SetInputArrayToProcess(0, ...), default the active tensors), in world
+ * coordinates; origin, spacing and direction matrix are honoured. Optional MaskArray: the
+ * name of a 1-component point array (non-zero = inside), which restricts both seeding and
+ * tracking ("None" or empty: no mask). Input 1 (optional, SetSourceConnection): any vtkDataSet whose points are
+ * the seeds; without it the built-in seeding applies (every voxel of the volume or of one slice,
+ * SeedsPerVoxel jittered seeds per voxel reproducible from RandomSeed). A seed is tracked only
+ * where it passes every stopping test itself (anisotropy threshold, mask, valid tensor).
+ *
+ * The integration (Euler, RK2, RK4, adaptive Dormand-Prince RK4(5)) and the stopping rules are
+ * those of the VTK-free core, Filters/Core/DTITracker.h (tested stage by stage in
+ * Testing/Cxx/TestTracking*.cxx).
+ *
+ * Output: vtkPolyData, one polyline per kept fiber, ordered by seed, each running from its
+ * backward end through the seed to its forward end; byte-identical for any number of threads.
+ * Point arrays (each only if switched on): Tensors (9 components, interpolated), ArcLength (mm
+ * from the fiber's first point), FA, Eigenvalues, E1, E2, E3 (sign-continuous along the fiber,
+ * right-handed), Cl, Cp, Cs, NormalizedEigenvalues. Cell arrays: FiberId, SeedId, Length (mm),
+ * TerminationReason (2 components: the first and the last end; values of dti::Termination,
+ * names in the field array TerminationReasonNames). Field data: TrackingTime (s), NumberOfSeeds,
+ * RejectedSeeds (by reason), NumberOfSteps, and for the adaptive method
+ * AdaptiveErrorEstimate (mean and maximum accepted local error, mm).
+ */
+#pragma once
+
+#include "DTIFibersFiltersModule.h" // for export macro
+#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
+
+#include <vtkPolyDataAlgorithm.h>
+
+class DTIFIBERSFILTERS_EXPORT vtkDTIFiberTracking : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkDTIFiberTracking* New();
+  vtkTypeMacro(vtkDTIFiberTracking, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
+  vtkDTIThreadedProcessRequestMacro();
+
+  /// The seed points (port 1, optional). Without it, the built-in seeding applies.
+  void SetSourceConnection(vtkAlgorithmOutput* output);
+
+  enum SeedingModes
+  {
+    SEED_VOLUME = 0, ///< every voxel of the image
+    SEED_SLICE = 1   ///< every voxel of one slice (paper Fig. 5)
+  };
+  enum Integrators
+  {
+    EULER = 0,
+    RUNGE_KUTTA_2 = 1,
+    RUNGE_KUTTA_4 = 2,
+    RUNGE_KUTTA_45 = 3
+  };
+  enum StepUnits
+  {
+    MILLIMETRES = 0, ///< world units
+    VOXELS = 1       ///< multiples of the smallest voxel spacing
+  };
+  enum Measures
+  {
+    FA = 0,
+    CL = 1
+  };
+  enum Directions
+  {
+    BOTH = 0,
+    FORWARD = 1, ///< along +e1 of the seed (largest component positive)
+    BACKWARD = 2
+  };
+
+  ///@{ Mask point array (non-zero = inside) for seeding and tracking; null, "" or "None": none.
+  vtkSetStringMacro(MaskArray);
+  vtkGetStringMacro(MaskArray);
+  ///@}
+
+  ///@{ Seeding (built-in, when no seed source is connected).
+  vtkSetMacro(SeedingMode, int);
+  vtkGetMacro(SeedingMode, int);
+  vtkSetMacro(SeedSliceAxis, int); ///< 0 x (i), 1 y (j), 2 z (k)
+  vtkGetMacro(SeedSliceAxis, int);
+  vtkSetMacro(SeedSliceIndex, int); ///< index along the axis; -1 = the middle slice
+  vtkGetMacro(SeedSliceIndex, int);
+  vtkSetMacro(SeedsPerVoxel, int); ///< 1 = the voxel centre; more = uniform jitter in the voxel
+  vtkGetMacro(SeedsPerVoxel, int);
+  vtkSetMacro(RandomSeed, int);
+  vtkGetMacro(RandomSeed, int);
+  ///@}
+
+  ///@{ Integration.
+  vtkSetMacro(IntegrationMethod, int);
+  vtkGetMacro(IntegrationMethod, int);
+  vtkSetMacro(StepUnit, int);
+  vtkGetMacro(StepUnit, int);
+  vtkSetMacro(StepSize, double);
+  vtkGetMacro(StepSize, double);
+  vtkSetMacro(MinimumStepSize, double);
+  vtkGetMacro(MinimumStepSize, double);
+  vtkSetMacro(MaximumStepSize, double);
+  vtkGetMacro(MaximumStepSize, double);
+  vtkSetMacro(Tolerance, double);
+  vtkGetMacro(Tolerance, double);
+  ///@}
+
+  ///@{ Stopping.
+  vtkSetMacro(StoppingMeasure, int);
+  vtkGetMacro(StoppingMeasure, int);
+  vtkSetMacro(StoppingThreshold, double);
+  vtkGetMacro(StoppingThreshold, double);
+  vtkSetMacro(MaximumAngle, double);
+  vtkGetMacro(MaximumAngle, double);
+  vtkSetMacro(MaximumLength, double);
+  vtkGetMacro(MaximumLength, double);
+  vtkSetMacro(MinimumLength, double);
+  vtkGetMacro(MinimumLength, double);
+  vtkSetMacro(MaximumNumberOfSteps, int);
+  vtkGetMacro(MaximumNumberOfSteps, int);
+  vtkSetMacro(TrackingDirection, int);
+  vtkGetMacro(TrackingDirection, int);
+  vtkSetMacro(NegativeEigenvalueTolerance, double);
+  vtkGetMacro(NegativeEigenvalueTolerance, double);
+  ///@}
+
+  ///@{ Output point arrays (an array that is off is not computed).
+  vtkSetMacro(ComputeTensors, bool);
+  vtkGetMacro(ComputeTensors, bool);
+  vtkSetMacro(ComputeArcLength, bool);
+  vtkGetMacro(ComputeArcLength, bool);
+  vtkSetMacro(ComputeFA, bool);
+  vtkGetMacro(ComputeFA, bool);
+  vtkSetMacro(ComputeEigenvalues, bool);
+  vtkGetMacro(ComputeEigenvalues, bool);
+  vtkSetMacro(ComputeE1, bool);
+  vtkGetMacro(ComputeE1, bool);
+  vtkSetMacro(ComputeE2, bool);
+  vtkGetMacro(ComputeE2, bool);
+  vtkSetMacro(ComputeE3, bool);
+  vtkGetMacro(ComputeE3, bool);
+  vtkSetMacro(ComputeCl, bool);
+  vtkGetMacro(ComputeCl, bool);
+  vtkSetMacro(ComputeCp, bool);
+  vtkGetMacro(ComputeCp, bool);
+  vtkSetMacro(ComputeCs, bool);
+  vtkGetMacro(ComputeCs, bool);
+  vtkSetMacro(ComputeNormalizedEigenvalues, bool);
+  vtkGetMacro(ComputeNormalizedEigenvalues, bool);
+  ///@}
+
+protected:
+  vtkDTIFiberTracking();
+  ~vtkDTIFiberTracking() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+private:
+  vtkDTIFiberTracking(const vtkDTIFiberTracking&) = delete;
+  void operator=(const vtkDTIFiberTracking&) = delete;
+
+  bool CheckParameters();
+
+  char* MaskArray = nullptr;
+  int SeedingMode = SEED_VOLUME;
+  int SeedSliceAxis = 2;
+  int SeedSliceIndex = -1;
+  int SeedsPerVoxel = 1;
+  int RandomSeed = 0;
+  int IntegrationMethod = RUNGE_KUTTA_4;
+  int StepUnit = VOXELS;
+  double StepSize = 0.5;
+  double MinimumStepSize = 0.01;
+  double MaximumStepSize = 2.0;
+  double Tolerance = 1e-4;
+  int StoppingMeasure = FA;
+  double StoppingThreshold = 0.2;
+  double MaximumAngle = 45.0;
+  double MaximumLength = 200.0;
+  double MinimumLength = 0.0;
+  int MaximumNumberOfSteps = 10000;
+  int TrackingDirection = BOTH;
+  double NegativeEigenvalueTolerance = 0.01;
+  bool ComputeTensors = true;
+  bool ComputeArcLength = true;
+  bool ComputeFA = true;
+  bool ComputeEigenvalues = false;
+  bool ComputeE1 = false;
+  bool ComputeE2 = false;
+  bool ComputeE3 = false;
+  bool ComputeCl = false;
+  bool ComputeCp = false;
+  bool ComputeCs = false;
+  bool ComputeNormalizedEigenvalues = false;
+};

@@ -1,0 +1,555 @@
+#include "vtkDTISpiralCurl.h"
+
+#include "DTISpiralCurl.h"
+#include "vtkDTITensorArrays.h"
+
+#include <vtkAOSDataArrayTemplate.h>
+#include <vtkBitArray.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkIdList.h>
+#include <vtkIdTypeArray.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSMPThreadLocal.h>
+#include <vtkSMPThreadLocalObject.h>
+#include <vtkSMPTools.h>
+#include <vtkSmartPointer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkDTISpiralCurl);
+
+namespace
+{
+constexpr const char* kDisplacement = "Displacement";
+
+// Per-thread buffers, reused from fiber to fiber (they only grow): no allocation per vertex.
+struct Scratch
+{
+  std::vector<dti::Vector3> points;
+  std::vector<dti::Tensor> tensors;
+  std::vector<dti::curl::Source> sources;
+  dti::curl::Workspace workspace;
+};
+
+// One carried point array: input and output, and whether it may be written from several
+// threads at once (numeric arrays written tuple by tuple into preallocated storage; bit arrays
+// pack neighbours into one byte and strings are objects, so those are copied afterwards).
+// Double and float arrays (tensors, measures: nearly every carried array) are copied through raw
+// pointers; the virtual per-tuple calls of the general path cost as much as the eigen-analysis.
+template <typename T>
+struct RawCarry
+{
+  const T* in = nullptr;
+  T* out = nullptr;
+  int components = 0;
+
+  void Carry(vtkIdType to, vtkIdType a, vtkIdType b, double weight) const
+  {
+    T* o = out + to * components;
+    const T* x = in + a * components;
+    if (weight > 0.0)
+    {
+      const T* y = in + b * components;
+      for (int c = 0; c < components; ++c)
+        o[c] = static_cast<T>((1.0 - weight) * x[c] + weight * y[c]);
+    }
+    else
+    {
+      std::copy(x, x + components, o);
+    }
+  }
+};
+
+struct Carried
+{
+  vtkAbstractArray* in = nullptr;
+  vtkSmartPointer<vtkAbstractArray> out;
+  vtkDataArray* inData = nullptr;  // numeric and parallel-safe, else null
+  vtkDataArray* outData = nullptr;
+  RawCarry<double> doubles;        // set for vtkAOSDataArrayTemplate<double>
+  RawCarry<float> floats;          // set for vtkAOSDataArrayTemplate<float>
+};
+
+template <typename T>
+RawCarry<T> RawCarryOf(vtkAbstractArray* in, vtkAbstractArray* out)
+{
+  RawCarry<T> raw;
+  auto* typedIn = vtkAOSDataArrayTemplate<T>::FastDownCast(in);
+  auto* typedOut = vtkAOSDataArrayTemplate<T>::FastDownCast(out);
+  if (typedIn && typedOut && typedIn->GetNumberOfTuples() > 0 && typedOut->GetNumberOfTuples() > 0)
+  {
+    raw.in = typedIn->GetPointer(0);
+    raw.out = typedOut->GetPointer(0);
+    raw.components = typedIn->GetNumberOfComponents();
+  }
+  return raw;
+}
+
+// True when every coordinate of `data` is finite (one parallel pass).
+bool AllFinite(vtkDataArray* data)
+{
+  vtkSMPThreadLocal<unsigned char> bad(0);
+  vtkSMPTools::For(0, data->GetNumberOfTuples(), [&](vtkIdType begin, vtkIdType end) {
+    double x[3];
+    for (vtkIdType i = begin; i < end; ++i)
+    {
+      data->GetTuple(i, x);
+      if (!std::isfinite(x[0] + x[1] + x[2]) &&
+        !(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
+      {
+        bad.Local() = 1;
+        return;
+      }
+    }
+  });
+  for (unsigned char b : bad)
+    if (b)
+      return false;
+  return true;
+}
+
+// Blocks of fibers run one after the other, each in parallel: progress and abort in between.
+template <typename Work>
+bool InBlocks(vtkDTISpiralCurl* self, vtkIdType n, double progressFrom, double progressTo,
+  vtkIdType blockCount, Work&& work)
+{
+  const vtkIdType blocks = std::max<vtkIdType>(1, std::min<vtkIdType>(blockCount, n / 1000));
+  for (vtkIdType b = 0; b < blocks; ++b)
+  {
+    if (self->CheckAbort())
+    {
+      return false;
+    }
+    vtkSMPTools::For(b * n / blocks, (b + 1) * n / blocks, work);
+    self->UpdateProgress(progressFrom + (progressTo - progressFrom) * (b + 1) / blocks);
+  }
+  return true;
+}
+} // namespace
+
+// What the analysis of one execution depends on, and its results.
+struct vtkDTISpiralCurl::AnalysisCache
+{
+  // The objects the analysis read, with their modification times. Not the input data object
+  // itself: ParaView hands filters a fresh shallow copy of their input on every update.
+  std::vector<std::pair<const vtkObject*, vtkMTimeType>> sources;
+  double maximumSegmentLength = 0.0; ///< h of the last execution (not part of SameKey)
+  int mapping = 0;
+  double cpRange[2] = { 0.0, 0.0 };
+
+  std::vector<vtkIdType> offsets;                 ///< fiber c: [offsets[c], offsets[c + 1])
+  // One per output vertex. A plain array: AnalyzeFiber writes every entry, so the (80 bytes per
+  // vertex) storage is not zero-filled first.
+  std::unique_ptr<dti::curl::Analysis[]> analysis;
+  vtkSmartPointer<vtkPolyData> skeleton;          ///< output lines and carried point arrays
+
+  bool SameKey(const AnalysisCache& o) const
+  {
+    return sources == o.sources &&
+      mapping == o.mapping && cpRange[0] == o.cpRange[0] && cpRange[1] == o.cpRange[1];
+  }
+};
+
+vtkDTISpiralCurl::~vtkDTISpiralCurl() = default;
+
+vtkDTISpiralCurl::vtkDTISpiralCurl()
+{
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::TENSORS);
+}
+
+int vtkDTISpiralCurl::FillInputPortInformation(int, vtkInformation* info)
+{
+  // Any data object, so that a wrong one gets this filter's own explanation, not the pipeline's.
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
+  return 1;
+}
+
+int vtkDTISpiralCurl::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataObject* inputObject = vtkDataObject::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  if (!output)
+  {
+    vtkErrorMacro("Expected a vtkPolyData output.");
+    return 0;
+  }
+  output->Initialize();
+  vtkPolyData* input = vtkPolyData::SafeDownCast(inputObject);
+  if (!input)
+  {
+    vtkErrorMacro("Expected polylines (vtkPolyData) as input, got "
+      << (inputObject ? inputObject->GetClassName() : "nothing")
+      << ". Fibers from DTI Fiber Tracking or a fiber reader are polylines; other data can be "
+         "converted with Extract Surface.");
+    return 0;
+  }
+
+  dti::curl::Parameters p;
+  p.amplitude = this->Amplitude;
+  p.frequency = this->Frequency;
+  p.randomPhase = this->RandomPhase;
+  p.randomSeed = static_cast<std::uint64_t>(static_cast<std::int64_t>(this->RandomSeed));
+  p.samplesPerTurn = this->SamplesPerTurn;
+  p.mapping = static_cast<dti::curl::AmplitudeMapping>(this->AmplitudeMapping);
+  p.cpLow = this->CpRange[0];
+  p.cpHigh = this->CpRange[1];
+  const std::string badParameter = dti::curl::CheckParameters(p);
+  if (!badParameter.empty())
+  {
+    vtkErrorMacro("Cannot compute spiral curls: " << badParameter << ".");
+    return 0;
+  }
+
+  const vtkIdType otherCells = input->GetNumberOfVerts() + input->GetNumberOfPolys() +
+    input->GetNumberOfStrips();
+  if (otherCells > 0)
+  {
+    vtkErrorMacro("Expected only lines (fibers) in the input, but it has "
+      << input->GetNumberOfVerts() << " vertex, " << input->GetNumberOfPolys() << " polygon and "
+      << input->GetNumberOfStrips() << " strip cells. Extract the fibers first.");
+    return 0;
+  }
+  vtkCellArray* lines = input->GetLines();
+  const vtkIdType fiberCount = lines ? lines->GetNumberOfCells() : 0;
+  if (fiberCount == 0)
+  {
+    return 1; // no fibers: an empty output, not an error
+  }
+
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* tensors = this->GetInputArrayToProcess(0, inputVector, association);
+  vtkInformation* selection = this->GetInputArrayInformation(0);
+  const char* selectedName = selection->Get(vtkDataObject::FIELD_NAME());
+  if (!tensors && (!selectedName || !*selectedName))
+  {
+    tensors = input->GetPointData()->GetTensors(); // none chosen: the active tensors
+    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  }
+  std::string why;
+  if (!dtivtk::CheckTensorArray(tensors, why))
+  {
+    vtkErrorMacro("Cannot compute spiral curls: " << why << ".");
+    return 0;
+  }
+  if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS ||
+    input->GetPointData()->GetAbstractArray(tensors->GetName()) != tensors)
+  {
+    vtkErrorMacro("The tensor array '" << (tensors->GetName() ? tensors->GetName() : "")
+                                       << "' is not a point array: the curls need a tensor at "
+                                          "every fiber vertex.");
+    return 0;
+  }
+  vtkPoints* inPoints = input->GetPoints();
+  if (!inPoints || tensors->GetNumberOfTuples() != input->GetNumberOfPoints())
+  {
+    vtkErrorMacro("The tensor array has " << tensors->GetNumberOfTuples() << " tuples for "
+                                          << input->GetNumberOfPoints() << " points.");
+    return 0;
+  }
+  if (!AllFinite(inPoints->GetData()))
+  {
+    vtkErrorMacro("The input has points with NaN or Inf coordinates: fibers must be finite.");
+    return 0;
+  }
+
+  // The cached analysis serves when neither the data nor the parameters it depends on changed.
+  const double h = dti::curl::MaximumSegmentLength(p);
+  AnalysisCache key;
+  auto depends = [&key](vtkObject* o) { key.sources.emplace_back(o, o->GetMTime()); };
+  depends(inPoints->GetData());
+  depends(lines);
+  depends(tensors);
+  for (int a = 0; a < input->GetPointData()->GetNumberOfArrays(); ++a)
+  {
+    depends(input->GetPointData()->GetAbstractArray(a)); // carried arrays
+  }
+  key.mapping = this->AmplitudeMapping;
+  key.cpRange[0] = this->CpRange[0];
+  key.cpRange[1] = this->CpRange[1];
+  if (!this->CacheAnalysis)
+  {
+    this->Cache.reset();
+  }
+  // The same data and h: the same resampling, nothing to count. Otherwise the resampling is
+  // known from the positions alone (cheap): equal vertex counts per fiber mean equal parts per
+  // segment (every segment's count moves the same way with h), so a new Frequency or
+  // SamplesPerTurn that resamples alike keeps the analysis valid.
+  key.maximumSegmentLength = h;
+  bool hit = this->Cache && this->Cache->SameKey(key);
+  if (!(hit && this->Cache->maximumSegmentLength == h))
+  {
+    if (!this->CountVertices(input, h, key.offsets))
+    {
+      return this->CheckAbort() ? 1 : 0;
+    }
+    hit = hit && this->Cache->offsets == key.offsets;
+    if (hit)
+    {
+      this->Cache->maximumSegmentLength = h;
+    }
+  }
+  this->LastExecutionUsedCache = hit;
+  if (!hit)
+  {
+    this->Cache.reset();
+    vtkSmartPointer<vtkPolyData> skeleton = this->Analyze(input, tensors, p, key);
+    if (!skeleton)
+    {
+      output->Initialize();
+      return this->CheckAbort() ? 1 : 0;
+    }
+    key.skeleton = skeleton;
+    this->Cache.reset(new AnalysisCache(std::move(key)));
+  }
+
+  // The curls from the analysis: a few ns per vertex.
+  AnalysisCache& cache = *this->Cache;
+  const vtkIdType total = cache.offsets.back();
+  vtkNew<vtkPoints> outPoints;
+  outPoints->SetDataTypeToDouble();
+  outPoints->SetNumberOfPoints(total);
+  double* curl = static_cast<vtkDoubleArray*>(outPoints->GetData())->GetPointer(0);
+  vtkNew<vtkDoubleArray> displacementArray;
+  double* displacement = nullptr;
+  if (this->ComputeDisplacement)
+  {
+    displacementArray->SetName(kDisplacement);
+    displacementArray->SetNumberOfComponents(3);
+    displacementArray->SetNumberOfTuples(total);
+    displacement = displacementArray->GetPointer(0);
+  }
+  const double from = hit ? 0.1 : 0.9;
+  if (!InBlocks(this, fiberCount, from, 1.0, 5, [&](vtkIdType begin, vtkIdType end) {
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          const vtkIdType start = cache.offsets[c];
+          dti::curl::SynthesizeFiber(p, static_cast<std::uint64_t>(c),
+            cache.analysis.get() + start, cache.offsets[c + 1] - start, curl + 3 * start,
+            displacement ? displacement + 3 * start : nullptr);
+        }
+      }))
+  {
+    return 1;
+  }
+  output->SetPoints(outPoints);
+  output->SetLines(cache.skeleton->GetLines());
+  output->GetPointData()->ShallowCopy(cache.skeleton->GetPointData());
+  if (displacement)
+  {
+    output->GetPointData()->AddArray(displacementArray);
+  }
+  output->GetCellData()->PassData(input->GetCellData());
+  output->GetFieldData()->PassData(input->GetFieldData());
+  if (!this->CacheAnalysis)
+  {
+    this->Cache.reset();
+  }
+  return 1;
+}
+
+bool vtkDTISpiralCurl::CountVertices(
+  vtkPolyData* input, double h, std::vector<vtkIdType>& offsets)
+{
+  vtkCellArray* lines = input->GetLines();
+  vtkPoints* inPoints = input->GetPoints();
+  const vtkIdType fiberCount = lines->GetNumberOfCells();
+  vtkSMPThreadLocalObject<vtkIdList> localIds;
+  vtkSMPThreadLocal<std::vector<dti::Vector3>> localPoints;
+  offsets.assign(static_cast<std::size_t>(fiberCount) + 1, 0);
+  if (!InBlocks(this, fiberCount, 0.0, 0.1, 5, [&](vtkIdType begin, vtkIdType end) {
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          vtkIdType n = 0;
+          const vtkIdType* ids = nullptr;
+          lines->GetCellAtId(c, n, ids, localIds.Local());
+          std::vector<dti::Vector3>& points = localPoints.Local();
+          points.resize(static_cast<std::size_t>(n));
+          for (vtkIdType i = 0; i < n; ++i)
+            inPoints->GetPoint(ids[i], points[i].data());
+          const std::int64_t m = dti::curl::ResampledCount(points.data(), n, h);
+          offsets[c + 1] =
+            static_cast<vtkIdType>(std::min<std::int64_t>(m, kMaximumOutputVertices + 1));
+        }
+      }))
+  {
+    return false;
+  }
+  for (vtkIdType c = 0; c < fiberCount; ++c)
+  {
+    offsets[c + 1] = std::min<vtkIdType>(offsets[c] + offsets[c + 1], kMaximumOutputVertices + 1);
+  }
+  const vtkIdType total = offsets[fiberCount];
+  if (total > kMaximumOutputVertices)
+  {
+    vtkErrorMacro("The curls would need more than "
+      << kMaximumOutputVertices << " vertices (SamplesPerTurn = " << this->SamplesPerTurn
+      << " vertices per turn of 2 pi / Frequency = " << 2 * 3.14159265358979 / this->Frequency
+      << " world units). Lower Frequency or SamplesPerTurn.");
+    return false;
+  }
+  return true;
+}
+
+vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDataArray* tensors,
+  const dti::curl::Parameters& p, AnalysisCache& cache)
+{
+  vtkCellArray* lines = input->GetLines();
+  vtkPoints* inPoints = input->GetPoints();
+  const vtkIdType fiberCount = lines->GetNumberOfCells();
+  const dti::ComponentOrder order = dtivtk::TensorOrder(tensors);
+  vtkSMPThreadLocalObject<vtkIdList> localIds;
+  vtkSMPThreadLocal<Scratch> localScratch;
+
+  // Gathers fiber `c` into the thread's buffers; returns its point ids.
+  auto gather = [&](vtkIdType c, bool withTensors, vtkIdType& n) -> const vtkIdType* {
+    const vtkIdType* ids = nullptr;
+    lines->GetCellAtId(c, n, ids, localIds.Local());
+    Scratch& s = localScratch.Local();
+    s.points.resize(static_cast<std::size_t>(n));
+    if (withTensors)
+      s.tensors.resize(static_cast<std::size_t>(n));
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      inPoints->GetPoint(ids[i], s.points[i].data());
+      if (withTensors)
+        s.tensors[i] = dtivtk::ReadTensor(tensors, ids[i], order);
+    }
+    return ids;
+  };
+
+  const std::vector<vtkIdType>& offsets = cache.offsets;
+  const vtkIdType total = offsets[fiberCount];
+  cache.analysis.reset(new dti::curl::Analysis[static_cast<std::size_t>(total)]);
+
+  // 1. The carried point arrays.
+  vtkPointData* inPD = input->GetPointData();
+  std::vector<Carried> carried;
+  bool anySerial = false;
+  for (int a = 0; a < inPD->GetNumberOfArrays(); ++a)
+  {
+    Carried k;
+    k.in = inPD->GetAbstractArray(a); // an input "Displacement" is replaced by ours, by name
+    k.out.TakeReference(k.in->NewInstance());
+    k.out->SetName(k.in->GetName());
+    k.out->SetNumberOfComponents(k.in->GetNumberOfComponents());
+    k.out->CopyComponentNames(k.in);
+    k.out->SetNumberOfTuples(total);
+    if (vtkDataArray::SafeDownCast(k.in) && !vtkBitArray::SafeDownCast(k.in))
+    {
+      k.inData = vtkDataArray::SafeDownCast(k.in);
+      k.outData = vtkDataArray::SafeDownCast(k.out);
+      k.doubles = RawCarryOf<double>(k.in, k.out);
+      k.floats = RawCarryOf<float>(k.in, k.out);
+    }
+    anySerial = anySerial || !k.inData;
+    carried.push_back(k);
+  }
+  // Input point ids of the nearer vertex, only for arrays copied serially.
+  std::vector<vtkIdType> nearest(anySerial ? static_cast<std::size_t>(total) : 0);
+
+  // 2. The analysis, fiber by fiber: resampling, eigen-analysis, frames, amplitudes.
+  if (!InBlocks(this, fiberCount, 0.1, 0.9, 20, [&](vtkIdType begin, vtkIdType end) {
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          vtkIdType n = 0;
+          const vtkIdType* ids = gather(c, true, n);
+          Scratch& s = localScratch.Local();
+          const vtkIdType start = offsets[c];
+          const vtkIdType m = offsets[c + 1] - start;
+          s.sources.resize(static_cast<std::size_t>(m));
+          dti::curl::AnalyzeFiber(p, s.points.data(), s.tensors.data(), n, s.workspace,
+            cache.analysis.get() + start, s.sources.data());
+          for (vtkIdType k = 0; k < m; ++k)
+          {
+            const dti::curl::Source& source = s.sources[k];
+            const vtkIdType a = ids[source.first];
+            const vtkIdType b = source.weight > 0.0 ? ids[source.first + 1] : a;
+            for (const Carried& array : carried)
+            {
+              if (array.doubles.in)
+                array.doubles.Carry(start + k, a, b, source.weight);
+              else if (array.floats.in)
+                array.floats.Carry(start + k, a, b, source.weight);
+              else if (!array.inData)
+                continue;
+              else if (source.weight > 0.0)
+                array.outData->InterpolateTuple(
+                  start + k, a, array.inData, b, array.inData, source.weight);
+              else
+                array.outData->SetTuple(start + k, a, array.inData);
+            }
+            if (anySerial)
+              nearest[start + k] = source.weight < 0.5 ? a : b;
+          }
+        }
+      }))
+  {
+    return nullptr;
+  }
+  for (const Carried& array : carried)
+  {
+    if (!array.inData)
+    {
+      for (vtkIdType k = 0; k < total; ++k)
+        array.out->SetTuple(k, nearest[k], array.in);
+    }
+  }
+
+  // 3. The skeleton: one polyline per fiber (same order, so cell data pass unchanged) and the
+  // carried point arrays; the points are the curls, filled in per execution.
+  vtkNew<vtkIdTypeArray> cellOffsets;
+  cellOffsets->SetNumberOfTuples(fiberCount + 1);
+  std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
+  vtkNew<vtkIdTypeArray> connectivity;
+  connectivity->SetNumberOfTuples(total);
+  vtkIdType* connectivityIds = connectivity->GetPointer(0);
+  vtkSMPTools::For(0, total, [&](vtkIdType begin, vtkIdType end) {
+    for (vtkIdType k = begin; k < end; ++k)
+      connectivityIds[k] = k;
+  });
+  vtkNew<vtkCellArray> outLines;
+  outLines->SetData(cellOffsets, connectivity);
+  auto skeleton = vtkSmartPointer<vtkPolyData>::New();
+  skeleton->SetLines(outLines);
+  vtkPointData* outPD = skeleton->GetPointData();
+  for (const Carried& array : carried)
+  {
+    outPD->AddArray(array.out);
+  }
+  for (int attribute = 0; attribute < vtkDataSetAttributes::NUM_ATTRIBUTES; ++attribute)
+  {
+    vtkAbstractArray* active = inPD->GetAbstractAttribute(attribute);
+    if (active && active->GetName() && outPD->GetAbstractArray(active->GetName()))
+    {
+      outPD->SetActiveAttribute(active->GetName(), attribute);
+    }
+  }
+  return skeleton;
+}
+
+void vtkDTISpiralCurl::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Amplitude: " << this->Amplitude << "\n";
+  os << indent << "Frequency: " << this->Frequency << "\n";
+  os << indent << "RandomPhase: " << this->RandomPhase << "\n";
+  os << indent << "RandomSeed: " << this->RandomSeed << "\n";
+  os << indent << "SamplesPerTurn: " << this->SamplesPerTurn << "\n";
+  os << indent << "AmplitudeMapping: " << this->AmplitudeMapping << "\n";
+  os << indent << "CpRange: " << this->CpRange[0] << " " << this->CpRange[1] << "\n";
+  os << indent << "ComputeDisplacement: " << this->ComputeDisplacement << "\n";
+}

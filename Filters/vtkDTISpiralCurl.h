@@ -1,0 +1,158 @@
+/**
+ * @class vtkDTISpiralCurl
+ * @brief Spiral curls around DTI fibers (paper section 5, Eqs. 8-11): curves that wind around
+ * each fiber and show the tensor's second and third eigendirections and eigenvalues.
+ *
+ * Input: vtkPolyData whose lines (polylines or two-point lines) are fibers, with a tensor point
+ * array of 9 (row-major) or 6 (XX, YY, ZZ, XY, YZ, XZ) components chosen with
+ * SetInputArrayToProcess(0, ...) (default: the active point tensors).
+ * Output: one polyline per input line, in the same order, through the points
+ *
+ *   C(t) = F(t) + a2 cos(W t) e2 + a3 sin(W t) e3,
+ *
+ * t = arc length along the fiber plus a per-fiber phase from RandomSeed; (a2, a3) = A (ln2, ln3)
+ * (Eq. 10) or the CpRange mapping. Fibers with fewer than SamplesPerTurn vertices per turn are
+ * resampled (positions and tensors interpolated linearly); dense fibers keep their vertices.
+ * Every input point array is carried over (linearly interpolated at inserted vertices; arrays
+ * that are not numeric take the nearer vertex's value), the cell and field data are passed, and
+ * ComputeDisplacement adds the "Displacement" vector array C - F. All formulas and the rules for
+ * degenerate tensors are in Filters/Core/DTISpiralCurl.h and docs/spiral-curl.md.
+ *
+ * Parallel over fibers (vtkSMPTools); every fiber is a pure function of its own data, its index
+ * and the parameters, so the output is identical for any number of threads.
+ */
+#pragma once
+
+#include "DTIFibersFiltersModule.h" // for export macro
+
+#include <vtkPolyDataAlgorithm.h>
+
+#include <vtkSmartPointer.h> // for the analysis
+
+#include <memory> // for std::unique_ptr
+#include <vector> // for the vertex offsets
+
+class vtkDataArray;
+namespace dti
+{
+namespace curl
+{
+struct Parameters;
+}
+}
+
+class DTIFIBERSFILTERS_EXPORT vtkDTISpiralCurl : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkDTISpiralCurl* New();
+  vtkTypeMacro(vtkDTISpiralCurl, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum AmplitudeMappings
+  {
+    NORMALIZED_EIGENVALUES = 0, ///< Eq. 10: a2 = A ln2, a3 = A ln3 (default)
+    CP_RANGE = 1                ///< a2 = A (cs/3 + s/2), a3 = A cs/3, s = cp stretched over CpRange
+  };
+
+  ///@{
+  /// A: the largest displacement, in world units (mm). Default 2.
+  vtkSetMacro(Amplitude, double);
+  vtkGetMacro(Amplitude, double);
+  ///@}
+
+  ///@{
+  /// W: radians per world unit of arc length (rad/mm); one turn is 2 pi / W long. Default 1.
+  vtkSetMacro(Frequency, double);
+  vtkGetMacro(Frequency, double);
+  ///@}
+
+  ///@{
+  /// Whether each fiber gets its own phase t0 (from RandomSeed and its index). Default on.
+  vtkSetMacro(RandomPhase, bool);
+  vtkGetMacro(RandomPhase, bool);
+  vtkBooleanMacro(RandomPhase, bool);
+  ///@}
+
+  ///@{
+  /// Seed of the per-fiber phases. Default 0.
+  vtkSetMacro(RandomSeed, int);
+  vtkGetMacro(RandomSeed, int);
+  ///@}
+
+  ///@{
+  /// Minimum number of vertices per turn; sparser segments are subdivided. Default 16.
+  vtkSetMacro(SamplesPerTurn, int);
+  vtkGetMacro(SamplesPerTurn, int);
+  ///@}
+
+  ///@{
+  /// How the amplitudes follow the tensor (AmplitudeMappings). Default NORMALIZED_EIGENVALUES.
+  vtkSetMacro(AmplitudeMapping, int);
+  vtkGetMacro(AmplitudeMapping, int);
+  ///@}
+
+  ///@{
+  /// [cpLow, cpHigh] of the CP_RANGE mapping. Default [0, 1] (= Eq. 10).
+  vtkSetVector2Macro(CpRange, double);
+  vtkGetVector2Macro(CpRange, double);
+  ///@}
+
+  ///@{
+  /// Adds the point array "Displacement" (C - F, 3 components). Default off.
+  vtkSetMacro(ComputeDisplacement, bool);
+  vtkGetMacro(ComputeDisplacement, bool);
+  vtkBooleanMacro(ComputeDisplacement, bool);
+  ///@}
+
+  /// Outputs larger than this many vertices are refused (an error names the parameters).
+  static constexpr long long kMaximumOutputVertices = 200000000;
+
+  ///@{
+  /// Keeps the eigen-analysis of the last input (80 bytes per output vertex) so that changing
+  /// only Amplitude, RandomPhase or RandomSeed recomputes the curls without it (about 20x
+  /// faster, docs/spiral-curl.md). The cache is keyed on the input's and the tensor array's
+  /// modification times, the amplitude mapping and cp range, and the resampling (a new Frequency
+  /// or SamplesPerTurn that resamples the fibers alike, e.g. dense fibers, keeps it). Off:
+  /// nothing is kept. Default on.
+  vtkSetMacro(CacheAnalysis, bool);
+  vtkGetMacro(CacheAnalysis, bool);
+  vtkBooleanMacro(CacheAnalysis, bool);
+  ///@}
+
+  /// Whether the last RequestData reused the cached analysis (for tests and benchmarks).
+  vtkGetMacro(LastExecutionUsedCache, bool);
+
+protected:
+  vtkDTISpiralCurl();
+  ~vtkDTISpiralCurl() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+private:
+  vtkDTISpiralCurl(const vtkDTISpiralCurl&) = delete;
+  void operator=(const vtkDTISpiralCurl&) = delete;
+
+  double Amplitude = 2.0;
+  double Frequency = 1.0;
+  bool RandomPhase = true;
+  int RandomSeed = 0;
+  int SamplesPerTurn = 16;
+  int AmplitudeMapping = NORMALIZED_EIGENVALUES;
+  double CpRange[2] = { 0.0, 1.0 };
+  bool ComputeDisplacement = false;
+  bool CacheAnalysis = true;
+  bool LastExecutionUsedCache = false;
+
+  struct AnalysisCache;
+  std::unique_ptr<AnalysisCache> Cache;
+
+  // Where each fiber starts in the output for the longest segment h (offsets has one entry per
+  // fiber and the total at the end); false after an error (too many vertices) or an abort.
+  bool CountVertices(vtkPolyData* input, double h, std::vector<vtkIdType>& offsets);
+
+  // Resampling, eigen-analysis and carried arrays of `input` into `cache` (offsets, analysis);
+  // returns the output's lines and point arrays, or null after an error or an abort.
+  vtkSmartPointer<vtkPolyData> Analyze(vtkPolyData* input, vtkDataArray* tensors,
+    const dti::curl::Parameters& p, AnalysisCache& cache);
+};

@@ -1,0 +1,628 @@
+#include "vtkDTIIlluminatedLinesMapper.h"
+
+#include "dtiLineFrameFS.h"
+#include "dtiLineLightingFS.h"
+#include "dtiShadowLookupFS.h"
+#include "vtkDTILineAttributes.h"
+#include "vtkDTILineShadowMap.h"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkDataArray.h>
+#include <vtkDataObject.h>
+#include <vtkFieldData.h>
+#include <vtkMath.h>
+#include <vtkMatrix3x3.h>
+#include <vtkMatrix4x4.h>
+#include <vtkObjectFactory.h>
+#include <vtkOpenGLActor.h>
+#include <vtkOpenGLCamera.h>
+#include <vtkOpenGLHelper.h>
+#include <vtkOpenGLIndexBufferObject.h>
+#include <vtkOpenGLRenderWindow.h>
+#include <vtkOpenGLVertexBufferObject.h>
+#include <vtkOpenGLVertexBufferObjectGroup.h>
+#include <vtkPolyData.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkShaderProgram.h>
+#include <vtkTextureObject.h>
+#include <vtkTransform.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+vtkStandardNewMacro(vtkDTIIlluminatedLinesMapper);
+
+namespace
+{
+const char* const kTangentAttribute = "dtiTangentMC";
+const char* const kFiberIdAttribute = "dtiFiberIdsMC";
+
+// A varying passed from the vertex shader through the wide-line geometry shader (when VTK uses
+// one) to the fragment shader; VTK renames "VSOutput" to "GSOutput" in the fragment shader
+// when a geometry shader is present.
+struct Varying
+{
+  const char* Type;
+  const char* Name; // without the VSOutput/GSOutput suffix
+  bool Flat;
+};
+
+void Append(std::string& source, const std::string& tag, const std::string& code)
+{
+  vtkShaderProgram::Substitute(source, tag, tag + "\n" + code, false);
+}
+} // namespace
+
+vtkDTIIlluminatedLinesMapper::vtkDTIIlluminatedLinesMapper()
+{
+  this->UpdateAttributeMappings();
+}
+
+vtkDTIIlluminatedLinesMapper::~vtkDTIIlluminatedLinesMapper() = default;
+
+//------------------------------------------------------------------------------
+// Setters. Features rebuild shaders and buffers (Modified); parameters are uniforms or shadow
+// map inputs, compared each frame, so they do not touch the mapper's modification time.
+void vtkDTIIlluminatedLinesMapper::SetLineLighting(bool on)
+{
+  if (this->LineLighting != on)
+  {
+    this->LineLighting = on;
+    this->UpdateAttributeMappings();
+    this->Modified();
+  }
+}
+
+void vtkDTIIlluminatedLinesMapper::SetTangentColoring(bool on)
+{
+  if (this->TangentColoring != on)
+  {
+    this->TangentColoring = on;
+    this->UpdateAttributeMappings();
+    this->Modified();
+  }
+}
+
+void vtkDTIIlluminatedLinesMapper::SetEnableShadows(bool on)
+{
+  if (this->EnableShadows != on)
+  {
+    this->EnableShadows = on;
+    this->ShadowsUnavailable = false; // let a new attempt warn again if it fails
+    this->ShadowMapValid = false;
+    this->UpdateAttributeMappings();
+    this->Modified();
+  }
+}
+
+void vtkDTIIlluminatedLinesMapper::SetShadowMapSize(int size)
+{
+  size = std::max(16, size);
+  if (this->ShadowMapSize != size)
+  {
+    this->ShadowMapSize = size;
+    if (this->ShadowsUnavailable && this->EnableShadows)
+    {
+      this->ShadowsUnavailable = false;
+      this->Modified();
+    }
+  }
+}
+
+void vtkDTIIlluminatedLinesMapper::SetShadowLineWidthFactor(double factor)
+{
+  this->ShadowLineWidthFactor = std::isfinite(factor) ? std::max(0.01, factor) : 1.0;
+}
+
+void vtkDTIIlluminatedLinesMapper::SetShadowStrength(double strength)
+{
+  this->ShadowStrength = std::isfinite(strength) ? std::min(1.0, std::max(0.0, strength)) : 0.0;
+}
+
+void vtkDTIIlluminatedLinesMapper::SetLightMode(int mode)
+{
+  this->LightMode = mode == LIGHT_FIXED_IN_WORLD ? LIGHT_FIXED_IN_WORLD : LIGHT_FOLLOWS_CAMERA;
+}
+
+void vtkDTIIlluminatedLinesMapper::SetLightAzimuth(double degrees)
+{
+  this->LightAzimuth = std::isfinite(degrees) ? degrees : 0.0;
+}
+
+void vtkDTIIlluminatedLinesMapper::SetLightElevation(double degrees)
+{
+  this->LightElevation = std::isfinite(degrees) ? std::min(90.0, std::max(-90.0, degrees)) : 0.0;
+}
+
+void vtkDTIIlluminatedLinesMapper::SetLightDirection(double x, double y, double z)
+{
+  const double n = std::sqrt(x * x + y * y + z * z);
+  if (!std::isfinite(n) || n == 0.0)
+  {
+    vtkErrorMacro(<< "LightDirection must be a finite, non-zero vector (toward the light); got ("
+                  << x << ", " << y << ", " << z << "). Keeping (" << this->LightDirection[0]
+                  << ", " << this->LightDirection[1] << ", " << this->LightDirection[2] << ").");
+    return;
+  }
+  this->LightDirection[0] = x / n;
+  this->LightDirection[1] = y / n;
+  this->LightDirection[2] = z / n;
+}
+
+void vtkDTIIlluminatedLinesMapper::GetLightDirection(double direction[3]) const
+{
+  std::copy(this->LightDirection, this->LightDirection + 3, direction);
+}
+
+void vtkDTIIlluminatedLinesMapper::UpdateAttributeMappings()
+{
+  if (this->NeedsTangents())
+  {
+    this->MapDataArrayToVertexAttribute(kTangentAttribute,
+      vtkDTILineAttributes::TangentArrayName(), vtkDataObject::FIELD_ASSOCIATION_POINTS);
+  }
+  else
+  {
+    this->RemoveVertexAttributeMapping(kTangentAttribute);
+  }
+  if (this->EnableShadows)
+  {
+    this->MapDataArrayToVertexAttribute(kFiberIdAttribute,
+      vtkDTILineAttributes::FiberIdArrayName(), vtkDataObject::FIELD_ASSOCIATION_POINTS);
+  }
+  else
+  {
+    this->RemoveVertexAttributeMapping(kFiberIdAttribute);
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkDTIIlluminatedLinesMapper::ComputeLight(vtkRenderer* ren)
+{
+  // Camera frame in world coordinates: right, up, back (toward the viewer) are the rows of the
+  // view rotation, so view coordinates are (right . x, up . x, back . x).
+  vtkCamera* camera = ren->GetActiveCamera();
+  double back[3];
+  camera->GetDirectionOfProjection(back);
+  for (double& c : back)
+  {
+    c = -c;
+  }
+  double up[3];
+  camera->GetViewUp(up);
+  const double along = vtkMath::Dot(up, back);
+  for (int i = 0; i < 3; ++i)
+  {
+    up[i] -= along * back[i];
+  }
+  vtkMath::Normalize(up);
+  double right[3];
+  vtkMath::Cross(up, back, right);
+
+  if (this->LightMode == LIGHT_FOLLOWS_CAMERA)
+  {
+    const double az = vtkMath::RadiansFromDegrees(this->LightAzimuth);
+    const double el = vtkMath::RadiansFromDegrees(this->LightElevation);
+    const double view[3] = { std::sin(az) * std::cos(el), std::sin(el),
+      std::cos(az) * std::cos(el) };
+    for (int i = 0; i < 3; ++i)
+    {
+      this->LightView[i] = static_cast<float>(view[i]);
+      this->LightWorld[i] = view[0] * right[i] + view[1] * up[i] + view[2] * back[i];
+    }
+  }
+  else
+  {
+    std::copy(this->LightDirection, this->LightDirection + 3, this->LightWorld);
+    this->LightView[0] = static_cast<float>(vtkMath::Dot(right, this->LightWorld));
+    this->LightView[1] = static_cast<float>(vtkMath::Dot(up, this->LightWorld));
+    this->LightView[2] = static_cast<float>(vtkMath::Dot(back, this->LightWorld));
+  }
+}
+
+void vtkDTIIlluminatedLinesMapper::ShadowsFailed(const std::string& why)
+{
+  vtkWarningMacro(<< "Illuminated lines: drawing the lines lit, without shadows, because "
+                  << why << ".");
+  this->ShadowsUnavailable = true;
+  this->ShadowMapValid = false;
+  this->ShadowsDrawn = false;
+  this->Modified(); // rebuild the shaders without the shadow code
+}
+
+bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* actor)
+{
+  auto* renWin = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  std::string why;
+  if (!vtkDTILineShadowMap::IsSupported(renWin, 16, why))
+  {
+    this->ShadowsFailed(why);
+    return false;
+  }
+  int size = this->ShadowMapSize;
+  const int maxSize = vtkTextureObject::GetMaximumTextureSize(renWin);
+  if (maxSize > 0 && size > maxSize)
+  {
+    if (this->WarnedSize != size)
+    {
+      vtkWarningMacro(<< "ShadowMapSize " << size << " exceeds this GL's maximum texture size "
+                      << maxSize << "; using " << maxSize << ".");
+      this->WarnedSize = size;
+    }
+    size = maxSize;
+  }
+  if (!this->VBOs->GetVBO(kFiberIdAttribute))
+  {
+    this->ShadowsFailed("the input has no \"dtiFiberIds\" array (feed the mapper through "
+                        "vtkDTILineAttributes with ComputeFiberIds on)");
+    return false;
+  }
+
+  // The map covers the bounding sphere of the lines in world coordinates.
+  double bounds[6];
+  actor->GetBounds(bounds);
+  if (!vtkMath::AreBoundsInitialized(bounds))
+  {
+    return false;
+  }
+  const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+    0.5 * (bounds[4] + bounds[5]) };
+  double radius = 0.5 *
+    std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+      (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+      (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  radius = radius > 0.0 ? 1.02 * radius : 1.0; // margin for the width of the lines
+
+  // Model (VBO) -> light clip: world -> light, model -> world, VBO -> model (VTK may store
+  // the points shifted and scaled).
+  vtkNew<vtkMatrix4x4> toLight;
+  vtkDTILineShadowMap::WorldToLight(this->LightWorld, center, radius, toLight);
+  vtkMatrix4x4::Multiply4x4(toLight, actor->GetMatrix(), toLight);
+  vtkOpenGLVertexBufferObject* positions = this->VBOs->GetVBO("vertexMC");
+  if (positions && positions->GetCoordShiftAndScaleEnabled())
+  {
+    vtkMatrix4x4::Multiply4x4(toLight, this->VBOInverseTransform->GetMatrix(), toLight);
+  }
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      this->ModelToLight[4 * c + r] = static_cast<float>(toLight->GetElement(r, c));
+    }
+  }
+
+  // Width of the lines in the map such that a shadow is as thick, in world units, as the line
+  // on screen near the data's centre (the paper's r), times ShadowLineWidthFactor.
+  vtkCamera* camera = ren->GetActiveCamera();
+  const int* viewport = ren->GetSize();
+  const double height = std::max(1, viewport[1]);
+  double worldPerPixel;
+  if (camera->GetParallelProjection())
+  {
+    worldPerPixel = 2.0 * camera->GetParallelScale() / height;
+  }
+  else
+  {
+    double position[3];
+    double direction[3];
+    camera->GetPosition(position);
+    camera->GetDirectionOfProjection(direction);
+    const double toCenter[3] = { center[0] - position[0], center[1] - position[1],
+      center[2] - position[2] };
+    const double depth = std::max(1e-6 * radius, vtkMath::Dot(toCenter, direction));
+    worldPerPixel =
+      2.0 * depth * std::tan(0.5 * vtkMath::RadiansFromDegrees(camera->GetViewAngle())) / height;
+  }
+  const double worldPerTexel = 2.0 * radius / size;
+  const double maxWidth = std::max(1.0f, renWin->GetMaximumHardwareLineWidth());
+  double width = this->ShadowLineWidthFactor * actor->GetProperty()->GetLineWidth() *
+    worldPerPixel / worldPerTexel;
+  width = std::min(maxWidth, std::max(1.0, width));
+  // Quantized, so that a camera move that keeps the distance (orbiting) keeps the map.
+  width = std::round(width * 8.0) / 8.0;
+  this->ShadowLineWidth = width;
+  this->SelfReach = static_cast<float>((0.5 * width + 1.5) * worldPerTexel);
+  this->SegmentLength = 0.0f;
+  vtkDataArray* segment = this->CurrentInput->GetFieldData()->GetArray(
+    vtkDTILineAttributes::SegmentLengthArrayName());
+  if (segment && segment->GetNumberOfTuples() > 0)
+  {
+    this->SegmentLength = static_cast<float>(segment->GetTuple1(0));
+  }
+
+  std::array<float, 16> key;
+  std::copy(this->ModelToLight, this->ModelToLight + 16, key.begin());
+  if (this->ShadowMapValid && key == this->MapModelToLight && size == this->MapSize &&
+    width == this->MapLineWidth && this->VBOBuildTime.GetMTime() == this->MapBuffersTime)
+  {
+    return true;
+  }
+
+  vtkOpenGLIndexBufferObject* lines = this->Primitives[PrimitiveLines].IBO;
+  const int vertices = this->VBOs->GetNumberOfTuples("vertexMC");
+  if (!this->ShadowMap->Render(renWin, this->VBOs, lines, vertices, this->ModelToLight, size,
+        static_cast<float>(width), why))
+  {
+    this->ShadowsFailed(why);
+    return false;
+  }
+  ++this->ShadowMapRenderCount;
+  this->ShadowMapValid = true;
+  this->MapModelToLight = key;
+  this->MapSize = size;
+  this->MapLineWidth = width;
+  this->MapBuffersTime = this->VBOBuildTime.GetMTime();
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkDTIIlluminatedLinesMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* actor)
+{
+  this->ComputeLight(ren);
+  this->ShadowsDrawn = false;
+  if (this->ShadowCode())
+  {
+    // The shadow pass draws from the same buffers as the main pass: bring them up to date
+    // first (the superclass does it again below, at no cost).
+    this->UpdateBufferObjects(ren, actor);
+    this->ShadowsDrawn = this->UpdateShadowMap(ren, actor);
+  }
+  else if (this->ShadowMap->GetSize() > 0)
+  {
+    // Shadows were switched off: give the map's memory back (up to 12 bytes per texel).
+    this->ShadowMap->ReleaseGraphicsResources(ren->GetRenderWindow());
+    this->ShadowMapValid = false;
+  }
+  this->Superclass::RenderPieceStart(ren, actor);
+  if (this->ShadowsDrawn)
+  {
+    this->ShadowMap->GetIdTexture()->Activate();
+    this->ShadowMap->GetDepthTexture()->Activate();
+  }
+}
+
+void vtkDTIIlluminatedLinesMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor* actor)
+{
+  if (this->ShadowsDrawn)
+  {
+    this->ShadowMap->GetIdTexture()->Deactivate();
+    this->ShadowMap->GetDepthTexture()->Deactivate();
+  }
+  this->Superclass::RenderPieceFinish(ren, actor);
+}
+
+//------------------------------------------------------------------------------
+// Shader assembly: only the code of the features in use.
+void vtkDTIIlluminatedLinesMapper::ReplaceShaderNormal(
+  std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor)
+{
+  std::string vs = shaders[vtkShader::Vertex]->GetSource();
+  std::string gs = shaders[vtkShader::Geometry]->GetSource();
+  std::string fs = shaders[vtkShader::Fragment]->GetSource();
+
+  std::vector<Varying> varyings;
+  std::ostringstream vsDec;
+  std::ostringstream vsImpl;
+  std::ostringstream fsDec;
+  if (this->NeedsLineFrame() || this->TangentColoring)
+  {
+    vsDec << "in vec3 " << kTangentAttribute << ";\n";
+  }
+  if (this->NeedsLineFrame())
+  {
+    // Tangents transform with the model-view matrix itself (not its inverse transpose).
+    vsDec << "uniform mat3 dtiTangentMatrix;\n"
+             "uniform mat4 dtiMCVCMatrix;\n";
+    vsImpl << "dtiTangentVCVSOutput = dtiTangentMatrix * " << kTangentAttribute << ";\n"
+           << "dtiVertexVCVSOutput = (dtiMCVCMatrix * vertexMC).xyz;\n";
+    varyings.push_back({ "vec3", "dtiTangentVC", false });
+    varyings.push_back({ "vec3", "dtiVertexVC", false });
+    fsDec << "uniform vec3 dtiLightDirectionVC; // toward the light\n";
+  }
+  if (this->LineLighting)
+  {
+    fsDec << "uniform float dtiSpecularIntensity;\n"
+             "uniform vec3 dtiSpecularColor;\n"
+             "uniform float dtiSpecularPower;\n";
+  }
+  if (this->TangentColoring)
+  {
+    // Model coordinates: the data's own axes, as in direction-encoded colour maps.
+    vsImpl << "dtiTangentColorVSOutput = abs(" << kTangentAttribute << ");\n";
+    varyings.push_back({ "vec3", "dtiTangentColor", false });
+  }
+  if (this->ShadowCode())
+  {
+    vsDec << "in vec3 " << kFiberIdAttribute << ";\n"
+          << "uniform mat4 dtiMCLightMatrix;\n";
+    vsImpl << "dtiLightCoordVSOutput = (dtiMCLightMatrix * vertexMC).xyz * 0.5 + 0.5;\n"
+           << "dtiIdsVSOutput = uvec2(uint(" << kFiberIdAttribute << ".x) + (uint("
+           << kFiberIdAttribute << ".y) << 16u) + 1u, uint(" << kFiberIdAttribute << ".z));\n";
+    varyings.push_back({ "vec3", "dtiLightCoord", false });
+    varyings.push_back({ "uvec2", "dtiIds", true });
+    fsDec << dtiShadowLookupFS;
+  }
+  else
+  {
+    for (const Varying& v : varyings)
+    {
+      fsDec << "in " << v.Type << " " << v.Name << "VSOutput;\n";
+    }
+  }
+  std::ostringstream gsDec;
+  std::ostringstream gsImpl;
+  for (const Varying& v : varyings)
+  {
+    const char* flat = v.Flat ? "flat " : "";
+    vsDec << flat << "out " << v.Type << " " << v.Name << "VSOutput;\n";
+    gsDec << flat << "in " << v.Type << " " << v.Name << "VSOutput[];\n"
+          << flat << "out " << v.Type << " " << v.Name << "GSOutput;\n";
+    // Flat values come from the segment's last vertex, as GL_LINES would provoke them.
+    gsImpl << v.Name << "GSOutput = " << v.Name << "VSOutput[" << (v.Flat ? "1" : "i")
+           << "];\n";
+  }
+  if (this->ShadowCode())
+  {
+    // dtiShadowLookupFS declares the shadow varyings itself; declare the others.
+    for (const Varying& v : varyings)
+    {
+      if (std::string(v.Name) != "dtiLightCoord" && std::string(v.Name) != "dtiIds")
+      {
+        fsDec << "in " << v.Type << " " << v.Name << "VSOutput;\n";
+      }
+    }
+  }
+  if (!varyings.empty() || this->LineLighting)
+  {
+    Append(vs, "//VTK::Normal::Dec", vsDec.str());
+    Append(vs, "//VTK::Normal::Impl", vsImpl.str());
+    Append(gs, "//VTK::Normal::Dec", gsDec.str());
+    Append(gs, "//VTK::Normal::Impl", gsImpl.str());
+    Append(fs, "//VTK::Normal::Dec", fsDec.str());
+  }
+  shaders[vtkShader::Vertex]->SetSource(vs);
+  shaders[vtkShader::Geometry]->SetSource(gs);
+  shaders[vtkShader::Fragment]->SetSource(fs);
+  this->Superclass::ReplaceShaderNormal(shaders, ren, actor);
+}
+
+void vtkDTIIlluminatedLinesMapper::ReplaceShaderColor(
+  std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor)
+{
+  if (this->TangentColoring)
+  {
+    // After VTK's colour code (which the superclass puts at the tag): |T| replaces the
+    // colour, the opacity stays.
+    std::string fs = shaders[vtkShader::Fragment]->GetSource();
+    Append(fs, "//VTK::Color::Impl",
+      "  vec3 dtiTangentRGB = length(dtiTangentColorVSOutput) > 0.0\n"
+      "    ? normalize(dtiTangentColorVSOutput) : vec3(0.5);\n"
+      "  ambientColor = ambientIntensity * dtiTangentRGB;\n"
+      "  diffuseColor = diffuseIntensity * dtiTangentRGB;\n");
+    shaders[vtkShader::Fragment]->SetSource(fs);
+  }
+  this->Superclass::ReplaceShaderColor(shaders, ren, actor);
+}
+
+void vtkDTIIlluminatedLinesMapper::ReplaceShaderLight(
+  std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor)
+{
+  if (!this->NeedsLineFrame())
+  {
+    // Flat lines (VTK's own unlit code): ambient + diffuse colour.
+    this->Superclass::ReplaceShaderLight(shaders, ren, actor);
+    return;
+  }
+  std::string code = dtiLineFrameFS;
+  if (this->ShadowCode())
+  {
+    code += "  dtiLit = 1.0 - dtiShadowStrength *\n"
+            "    dtiShadowFraction(sqrt(max(0.0, 1.0 - dtiLT * dtiLT)));\n";
+  }
+  if (this->LineLighting)
+  {
+    code += dtiLineLightingFS;
+  }
+  else
+  {
+    code += "  gl_FragData[0] = vec4(ambientColor + dtiLit * diffuseColor, opacity);\n";
+  }
+  // No tag is left behind: VTK's light code must not overwrite this colour.
+  std::string fs = shaders[vtkShader::Fragment]->GetSource();
+  vtkShaderProgram::Substitute(fs, "//VTK::Light::Impl", code, false);
+  shaders[vtkShader::Fragment]->SetSource(fs);
+}
+
+//------------------------------------------------------------------------------
+void vtkDTIIlluminatedLinesMapper::SetCameraShaderParameters(
+  vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* actor)
+{
+  this->Superclass::SetCameraShaderParameters(cellBO, ren, actor);
+  vtkShaderProgram* program = cellBO.Program;
+  if (!this->NeedsLineFrame())
+  {
+    return;
+  }
+  // The same model -> view matrix as VTK's MCVCMatrix (with the VBO shift and scale), and
+  // its rotation part without them for the tangents. VTK's key matrices are transposed for
+  // GL, so products read right to left.
+  vtkMatrix4x4* wcvc;
+  vtkMatrix3x3* normals;
+  vtkMatrix4x4* vcdc;
+  vtkMatrix4x4* wcdc;
+  static_cast<vtkOpenGLCamera*>(ren->GetActiveCamera())
+    ->GetKeyMatrices(ren, wcvc, normals, vcdc, wcdc);
+  vtkNew<vtkMatrix4x4> mcvc;
+  mcvc->DeepCopy(wcvc);
+  if (!actor->GetIsIdentity())
+  {
+    vtkMatrix4x4* mcwc;
+    vtkMatrix3x3* actorNormals;
+    static_cast<vtkOpenGLActor*>(actor)->GetKeyMatrices(mcwc, actorNormals);
+    vtkMatrix4x4::Multiply4x4(mcwc, wcvc, mcvc);
+  }
+  vtkNew<vtkMatrix3x3> tangents;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      tangents->SetElement(r, c, mcvc->GetElement(r, c));
+    }
+  }
+  program->SetUniformMatrix("dtiTangentMatrix", tangents);
+  vtkOpenGLVertexBufferObject* positions = this->VBOs->GetVBO("vertexMC");
+  if (positions && positions->GetCoordShiftAndScaleEnabled())
+  {
+    vtkMatrix4x4::Multiply4x4(this->VBOShiftScale, mcvc, mcvc);
+  }
+  program->SetUniformMatrix("dtiMCVCMatrix", mcvc);
+  program->SetUniform3f("dtiLightDirectionVC", this->LightView);
+
+  if (this->LineLighting)
+  {
+    vtkProperty* property = actor->GetProperty();
+    program->SetUniformf("dtiSpecularIntensity", static_cast<float>(property->GetSpecular()));
+    program->SetUniform3f("dtiSpecularColor", property->GetSpecularColor());
+    program->SetUniformf("dtiSpecularPower", static_cast<float>(property->GetSpecularPower()));
+  }
+  if (this->ShadowCode() && this->ShadowsDrawn)
+  {
+    program->SetUniformMatrix4x4("dtiMCLightMatrix", this->ModelToLight);
+    program->SetUniformi("dtiShadowIds", this->ShadowMap->GetIdTexture()->GetTextureUnit());
+    program->SetUniformi("dtiShadowDepth", this->ShadowMap->GetDepthTexture()->GetTextureUnit());
+    program->SetUniformf("dtiShadowMapSize", static_cast<float>(this->ShadowMap->GetSize()));
+    program->SetUniformf("dtiShadowStrength", static_cast<float>(this->ShadowStrength));
+    program->SetUniformf("dtiSelfReach", this->SelfReach);
+    program->SetUniformf("dtiSegmentLength", this->SegmentLength);
+  }
+  else if (this->ShadowCode())
+  {
+    // No map this frame (no bounds yet): the shadow code runs with strength 0.
+    program->SetUniformf("dtiShadowStrength", 0.0f);
+  }
+}
+
+void vtkDTIIlluminatedLinesMapper::ReleaseGraphicsResources(vtkWindow* win)
+{
+  this->ShadowMap->ReleaseGraphicsResources(win);
+  this->ShadowMapValid = false;
+  this->ShadowsUnavailable = false;
+  this->Superclass::ReleaseGraphicsResources(win);
+}
+
+void vtkDTIIlluminatedLinesMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "LineLighting: " << this->LineLighting << "\n";
+  os << indent << "TangentColoring: " << this->TangentColoring << "\n";
+  os << indent << "EnableShadows: " << this->EnableShadows << "\n";
+  os << indent << "ShadowMapSize: " << this->ShadowMapSize << "\n";
+  os << indent << "ShadowLineWidthFactor: " << this->ShadowLineWidthFactor << "\n";
+  os << indent << "ShadowStrength: " << this->ShadowStrength << "\n";
+  os << indent << "LightMode: " << this->LightMode << "\n";
+  os << indent << "LightAzimuth: " << this->LightAzimuth << "\n";
+  os << indent << "LightElevation: " << this->LightElevation << "\n";
+}

@@ -1,0 +1,164 @@
+/**
+ * @class vtkDTIIlluminatedLinesMapper
+ * @brief Draws polylines lit as lines (Peeters et al. 2006, Eqs. 2-4) and shadowed by an id
+ * shadow map (section 4.2).
+ *
+ * A vtkOpenGLPolyDataMapper subclass rather than a bare vtkMapper: the lines go through VTK's
+ * own shader pipeline, so colouring by any point or cell array through the lookup table,
+ * opacity and depth peeling, hardware picking and selection, clipping planes and the depth
+ * buffer (the lines composite with slices and surfaces) keep working unchanged; this class
+ * only replaces the lighting code, adds tangent colouring, and renders the shadow map in a
+ * pre-pass from the same vertex buffers.
+ *
+ * Input: the output of vtkDTILineAttributes (one polyline per fiber, unshared points), with
+ * "dtiTangent" when LineLighting, TangentColoring or EnableShadows is on, and "dtiFiberIds" when
+ * EnableShadows is on.
+ *
+ * The light is directional and white, intensity 1. LightMode FollowCamera: it sits near the
+ * camera, LightAzimuth degrees to the right and LightElevation degrees above the view direction
+ * (the paper's setting; the shadow map is re-rendered whenever the camera moves). FixedInWorld:
+ * it shines from LightDirection (world coordinates, toward the light); the shadow map depends
+ * on the data only and is re-rendered when the geometry, the light or the shadow settings
+ * change. Shadows are opaque: translucent lines cast full shadows and are shadowed like the
+ * others (the map holds one line per texel).
+ *
+ * What is off costs nothing: no tangent or id buffers, no shadow textures or pass and no
+ * shader code for the features not in use. Where the context cannot do the shadow pass, the
+ * lines are drawn lit without shadows after one warning.
+ */
+#pragma once
+
+#include "DTIFibersRepresentationsModule.h" // for export macro
+
+#include <vtkNew.h>
+#include <vtkOpenGLPolyDataMapper.h>
+
+#include <array>
+
+class vtkDTILineShadowMap;
+
+class DTIFIBERSREPRESENTATIONS_EXPORT vtkDTIIlluminatedLinesMapper : public vtkOpenGLPolyDataMapper
+{
+public:
+  static vtkDTIIlluminatedLinesMapper* New();
+  vtkTypeMacro(vtkDTIIlluminatedLinesMapper, vtkOpenGLPolyDataMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum LightModes
+  {
+    LIGHT_FOLLOWS_CAMERA = 0,
+    LIGHT_FIXED_IN_WORLD = 1
+  };
+
+  ///@{
+  /// Features: each changes the shaders and the vertex buffers.
+  void SetLineLighting(bool on);
+  vtkGetMacro(LineLighting, bool);
+  /// Colour by the local tangent, |T| as RGB (paper Fig. 2), instead of the colour array.
+  void SetTangentColoring(bool on);
+  vtkGetMacro(TangentColoring, bool);
+  void SetEnableShadows(bool on);
+  vtkGetMacro(EnableShadows, bool);
+  ///@}
+
+  ///@{
+  /// Shadow parameters: uniforms and the shadow map only, no shader rebuild.
+  /// Texels per side of the square shadow map (clamped to the GL's maximum texture size).
+  void SetShadowMapSize(int size);
+  vtkGetMacro(ShadowMapSize, int);
+  /// The paper's r, relative: 1 draws lines into the map as wide as their shadows must be to be
+  /// as thick as the lines on screen; larger values cast thicker shadows.
+  void SetShadowLineWidthFactor(double factor);
+  vtkGetMacro(ShadowLineWidthFactor, double);
+  /// 0: shadows invisible; 1: shadowed parts keep only the ambient term.
+  void SetShadowStrength(double strength);
+  vtkGetMacro(ShadowStrength, double);
+  ///@}
+
+  ///@{
+  /// Where the light is (see the class description).
+  void SetLightMode(int mode);
+  vtkGetMacro(LightMode, int);
+  void SetLightAzimuth(double degrees);
+  vtkGetMacro(LightAzimuth, double);
+  void SetLightElevation(double degrees);
+  vtkGetMacro(LightElevation, double);
+  void SetLightDirection(double x, double y, double z);
+  void GetLightDirection(double direction[3]) const;
+  ///@}
+
+  ///@{
+  /// Diagnostics (tests, benchmarks): how often the shadow map was rendered, whether shadows
+  /// were drawn in the last frame, and the width of the lines in the map, in texels.
+  vtkGetMacro(ShadowMapRenderCount, int);
+  vtkGetMacro(ShadowsDrawn, bool);
+  vtkGetMacro(ShadowLineWidth, double);
+  ///@}
+
+  void ReleaseGraphicsResources(vtkWindow* win) override;
+
+protected:
+  vtkDTIIlluminatedLinesMapper();
+  ~vtkDTIIlluminatedLinesMapper() override;
+
+  void RenderPieceStart(vtkRenderer* ren, vtkActor* actor) override;
+  void RenderPieceFinish(vtkRenderer* ren, vtkActor* actor) override;
+
+  void ReplaceShaderColor(
+    std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor) override;
+  void ReplaceShaderNormal(
+    std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor) override;
+  void ReplaceShaderLight(
+    std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor) override;
+  void SetCameraShaderParameters(
+    vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* actor) override;
+
+private:
+  vtkDTIIlluminatedLinesMapper(const vtkDTIIlluminatedLinesMapper&) = delete;
+  void operator=(const vtkDTIIlluminatedLinesMapper&) = delete;
+
+  /// Shader code the current features need.
+  bool NeedsLineFrame() const { return this->LineLighting || this->ShadowCode(); }
+  bool NeedsTangents() const
+  {
+    return this->LineLighting || this->TangentColoring || this->EnableShadows;
+  }
+  bool ShadowCode() const { return this->EnableShadows && !this->ShadowsUnavailable; }
+  void UpdateAttributeMappings();
+  /// Light direction (world and view coordinates) for this frame.
+  void ComputeLight(vtkRenderer* ren);
+  /// Re-renders the shadow map if something it depends on changed; false if it cannot.
+  bool UpdateShadowMap(vtkRenderer* ren, vtkActor* actor);
+  void ShadowsFailed(const std::string& why);
+
+  bool LineLighting = true;
+  bool TangentColoring = false;
+  bool EnableShadows = false;
+  int ShadowMapSize = 2048;
+  double ShadowLineWidthFactor = 1.0;
+  double ShadowStrength = 0.6;
+  int LightMode = LIGHT_FOLLOWS_CAMERA;
+  double LightAzimuth = 20.0;
+  double LightElevation = 20.0;
+  double LightDirection[3] = { 1.0, 1.0, 1.0 };
+
+  // Per frame.
+  double LightWorld[3] = { 0, 0, 1 }; // toward the light
+  float LightView[3] = { 0, 0, 1 };
+  float ModelToLight[16] = {};        // GL (column-major) order
+  float SelfReach = 0;
+  float SegmentLength = 0;
+  bool ShadowsDrawn = false;
+  double ShadowLineWidth = 0;
+
+  // Shadow map state.
+  vtkNew<vtkDTILineShadowMap> ShadowMap;
+  bool ShadowsUnavailable = false; // this context cannot: drawn lit without shadows
+  bool ShadowMapValid = false;
+  std::array<float, 16> MapModelToLight = {};
+  int MapSize = 0;
+  double MapLineWidth = 0;
+  vtkMTimeType MapBuffersTime = 0;
+  int ShadowMapRenderCount = 0;
+  int WarnedSize = 0;
+};

@@ -1,0 +1,316 @@
+#include "vtkDTIIlluminatedLinesRepresentation.h"
+
+#include "vtkDTIIlluminatedLinesMapper.h"
+#include "vtkDTILineAttributes.h"
+
+#include <vtkCompositeDataSet.h>
+#include <vtkDataSet.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkMath.h>
+#include <vtkMergeBlocks.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPVLODActor.h>
+#include <vtkPVRenderView.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarsToColors.h>
+#include <vtkTransform.h>
+
+vtkStandardNewMacro(vtkDTIIlluminatedLinesRepresentation);
+
+vtkDTIIlluminatedLinesRepresentation::vtkDTIIlluminatedLinesRepresentation()
+{
+  this->MergeBlocks = vtkSmartPointer<vtkMergeBlocks>::New();
+  this->MergeBlocks->SetMergePoints(false); // fibers keep their own points anyway
+  this->LineAttributes = vtkSmartPointer<vtkDTILineAttributes>::New();
+  this->Mapper = vtkSmartPointer<vtkDTIIlluminatedLinesMapper>::New();
+  this->Mapper->SetInputConnection(this->LineAttributes->GetOutputPort());
+  // Selection reports the input's ids, not those of the mapper's private copy.
+  this->Mapper->SetPointIdArrayName("vtkOriginalPointIds");
+  this->Mapper->SetCellIdArrayName("vtkOriginalCellIds");
+  this->Property = vtkSmartPointer<vtkProperty>::New();
+  this->Actor = vtkSmartPointer<vtkPVLODActor>::New();
+  this->Actor->SetProperty(this->Property);
+  this->Actor->SetMapper(this->Mapper);
+  this->Actor->SetEnableLOD(0);
+  this->Actor->SetVisibility(0); // until data is delivered
+  vtkMath::UninitializeBounds(this->DataBounds);
+  this->UpdateLineAttributeSwitches();
+}
+
+vtkDTIIlluminatedLinesRepresentation::~vtkDTIIlluminatedLinesRepresentation() = default;
+
+int vtkDTIIlluminatedLinesRepresentation::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkDTIIlluminatedLinesRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkMath::UninitializeBounds(this->DataBounds);
+  this->Cache = nullptr;
+  if (inputVector[0]->GetNumberOfInformationObjects() == 1)
+  {
+    vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+    if (auto* dataSet = vtkDataSet::SafeDownCast(input))
+    {
+      this->Cache.TakeReference(dataSet->NewInstance());
+      this->Cache->ShallowCopy(dataSet);
+    }
+    else if (vtkCompositeDataSet::SafeDownCast(input))
+    {
+      this->MergeBlocks->SetInputDataObject(input);
+      this->MergeBlocks->Update();
+      vtkDataObject* merged = this->MergeBlocks->GetOutputDataObject(0);
+      this->Cache.TakeReference(merged->NewInstance());
+      this->Cache->ShallowCopy(merged);
+    }
+    if (auto* cached = vtkDataSet::SafeDownCast(this->Cache))
+    {
+      cached->GetBounds(this->DataBounds);
+    }
+  }
+  return this->Superclass::RequestData(request, inputVector, outputVector);
+}
+
+int vtkDTIIlluminatedLinesRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    vtkPVRenderView::SetPiece(inInfo, this, this->Cache);
+    vtkPVRenderView::SetGeometryBounds(inInfo, this, this->DataBounds);
+    if (this->Property->GetOpacity() < 1.0)
+    {
+      outInfo->Set(vtkPVRenderView::NEED_ORDERED_COMPOSITING(), 1);
+    }
+    vtkPVRenderView::SetOrderedCompositingConfiguration(
+      inInfo, this, vtkPVRenderView::USE_BOUNDS_FOR_REDISTRIBUTION);
+  }
+  else if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    vtkDataObject* delivered = vtkPVView::GetDeliveredPiece(inInfo, this);
+    if (delivered != this->LineAttributes->GetInputDataObject(0, 0))
+    {
+      this->LineAttributes->SetInputDataObject(delivered);
+    }
+    this->Actor->SetVisibility(this->GetVisibility() && delivered != nullptr);
+  }
+  return 1;
+}
+
+bool vtkDTIIlluminatedLinesRepresentation::AddToView(vtkView* view)
+{
+  auto* renderView = vtkPVRenderView::SafeDownCast(view);
+  if (!renderView)
+  {
+    return false;
+  }
+  renderView->GetRenderer()->AddActor(this->Actor);
+  renderView->RegisterPropForHardwareSelection(this, this->Actor);
+  return this->Superclass::AddToView(view);
+}
+
+bool vtkDTIIlluminatedLinesRepresentation::RemoveFromView(vtkView* view)
+{
+  auto* renderView = vtkPVRenderView::SafeDownCast(view);
+  if (!renderView)
+  {
+    return false;
+  }
+  renderView->GetRenderer()->RemoveActor(this->Actor);
+  renderView->UnRegisterPropForHardwareSelection(this, this->Actor);
+  return this->Superclass::RemoveFromView(view);
+}
+
+void vtkDTIIlluminatedLinesRepresentation::SetVisibility(bool visible)
+{
+  this->Superclass::SetVisibility(visible);
+  this->Actor->SetVisibility(visible ? 1 : 0);
+}
+
+void vtkDTIIlluminatedLinesRepresentation::UpdateLineAttributeSwitches()
+{
+  const bool tangents = this->Mapper->GetLineLighting() || this->Mapper->GetTangentColoring() ||
+    this->Mapper->GetEnableShadows();
+  this->LineAttributes->SetComputeTangents(tangents);
+  this->LineAttributes->SetComputeFiberIds(this->Mapper->GetEnableShadows());
+}
+
+//------------------------------------------------------------------------------
+// Colouring.
+void vtkDTIIlluminatedLinesRepresentation::SetInputArrayToProcess(
+  int idx, int port, int connection, int fieldAssociation, const char* name)
+{
+  this->Superclass::SetInputArrayToProcess(idx, port, connection, fieldAssociation, name);
+  if (idx != 0)
+  {
+    return;
+  }
+  if (name && name[0])
+  {
+    this->Mapper->SetScalarVisibility(1);
+    this->Mapper->SelectColorArray(name);
+    this->Mapper->SetUseLookupTableScalarRange(1);
+  }
+  else
+  {
+    this->Mapper->SetScalarVisibility(0);
+    this->Mapper->SelectColorArray(static_cast<const char*>(nullptr));
+  }
+  this->Mapper->SetScalarMode(fieldAssociation == vtkDataObject::FIELD_ASSOCIATION_CELLS
+      ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
+      : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+}
+
+void vtkDTIIlluminatedLinesRepresentation::SetLookupTable(vtkScalarsToColors* table)
+{
+  this->Mapper->SetLookupTable(table);
+}
+
+void vtkDTIIlluminatedLinesRepresentation::SetMapScalars(int mapScalars)
+{
+  this->Mapper->SetColorMode(
+    mapScalars ? VTK_COLOR_MODE_MAP_SCALARS : VTK_COLOR_MODE_DIRECT_SCALARS);
+}
+
+void vtkDTIIlluminatedLinesRepresentation::SetInterpolateScalarsBeforeMapping(int interpolate)
+{
+  this->Mapper->SetInterpolateScalarsBeforeMapping(interpolate);
+}
+
+//------------------------------------------------------------------------------
+// Property and actor.
+void vtkDTIIlluminatedLinesRepresentation::SetAmbientColor(double r, double g, double b)
+{
+  this->Property->SetAmbientColor(r, g, b);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetDiffuseColor(double r, double g, double b)
+{
+  this->Property->SetDiffuseColor(r, g, b);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetSpecularColor(double r, double g, double b)
+{
+  this->Property->SetSpecularColor(r, g, b);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetAmbient(double value)
+{
+  this->Property->SetAmbient(value);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetDiffuse(double value)
+{
+  this->Property->SetDiffuse(value);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetSpecular(double value)
+{
+  this->Property->SetSpecular(value);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetSpecularPower(double value)
+{
+  this->Property->SetSpecularPower(value);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetLineWidth(double width)
+{
+  this->Property->SetLineWidth(static_cast<float>(width));
+}
+void vtkDTIIlluminatedLinesRepresentation::SetOpacity(double opacity)
+{
+  this->Property->SetOpacity(opacity);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetPosition(double x, double y, double z)
+{
+  this->Actor->SetPosition(x, y, z);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetScale(double x, double y, double z)
+{
+  this->Actor->SetScale(x, y, z);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetOrientation(double x, double y, double z)
+{
+  this->Actor->SetOrientation(x, y, z);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetOrigin(double x, double y, double z)
+{
+  this->Actor->SetOrigin(x, y, z);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetUserTransform(const double matrix[16])
+{
+  vtkNew<vtkTransform> transform;
+  transform->SetMatrix(matrix);
+  this->Actor->SetUserTransform(transform);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetPickable(int pickable)
+{
+  this->Actor->SetPickable(pickable);
+}
+
+//------------------------------------------------------------------------------
+// Mapper. Features change which arrays the line attributes carry.
+void vtkDTIIlluminatedLinesRepresentation::SetLineLighting(bool on)
+{
+  this->Mapper->SetLineLighting(on);
+  this->UpdateLineAttributeSwitches();
+}
+void vtkDTIIlluminatedLinesRepresentation::SetTangentColoring(bool on)
+{
+  this->Mapper->SetTangentColoring(on);
+  this->UpdateLineAttributeSwitches();
+}
+void vtkDTIIlluminatedLinesRepresentation::SetEnableShadows(bool on)
+{
+  this->Mapper->SetEnableShadows(on);
+  this->UpdateLineAttributeSwitches();
+}
+void vtkDTIIlluminatedLinesRepresentation::SetShadowMapSize(int size)
+{
+  this->Mapper->SetShadowMapSize(size);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetShadowLineWidthFactor(double factor)
+{
+  this->Mapper->SetShadowLineWidthFactor(factor);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetShadowStrength(double strength)
+{
+  this->Mapper->SetShadowStrength(strength);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetLightMode(int mode)
+{
+  this->Mapper->SetLightMode(mode);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetLightAzimuth(double degrees)
+{
+  this->Mapper->SetLightAzimuth(degrees);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetLightElevation(double degrees)
+{
+  this->Mapper->SetLightElevation(degrees);
+}
+void vtkDTIIlluminatedLinesRepresentation::SetLightDirection(double x, double y, double z)
+{
+  this->Mapper->SetLightDirection(x, y, z);
+}
+int vtkDTIIlluminatedLinesRepresentation::GetShadowMapRenderCount()
+{
+  return this->Mapper->GetShadowMapRenderCount();
+}
+
+void vtkDTIIlluminatedLinesRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  this->Mapper->PrintSelf(os, indent.GetNextIndent());
+}
+
+vtkDTIIlluminatedLinesMapper* vtkDTIIlluminatedLinesRepresentation::GetMapper()
+{
+  return this->Mapper;
+}

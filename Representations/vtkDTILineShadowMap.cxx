@@ -1,0 +1,222 @@
+#include "vtkDTILineShadowMap.h"
+
+#include "dtiShadowMapFS.h"
+#include "dtiShadowMapVS.h"
+
+#include <vtkMatrix4x4.h>
+#include <vtkObjectFactory.h>
+#include <vtkOpenGLFramebufferObject.h>
+#include <vtkOpenGLIndexBufferObject.h>
+#include <vtkOpenGLRenderWindow.h>
+#include <vtkOpenGLShaderCache.h>
+#include <vtkOpenGLState.h>
+#include <vtkOpenGLVertexArrayObject.h>
+#include <vtkOpenGLVertexBufferObjectGroup.h>
+#include <vtkShaderProgram.h>
+#include <vtkTextureObject.h>
+#include <vtk_glew.h>
+
+#include <cmath>
+
+vtkStandardNewMacro(vtkDTILineShadowMap);
+
+vtkDTILineShadowMap::vtkDTILineShadowMap() = default;
+
+vtkDTILineShadowMap::~vtkDTILineShadowMap() = default;
+
+bool vtkDTILineShadowMap::IsSupported(vtkOpenGLRenderWindow* renWin, int size, std::string& why)
+{
+  if (!renWin)
+  {
+    why = "no OpenGL render window";
+    return false;
+  }
+  // Integer colour attachments, texelFetch and flat integer varyings are core in OpenGL 3.0 /
+  // GLSL 1.30; VTK asks for 3.2, but a context may still be older (or ES 3.0 lacks
+  // GL_RG32UI as a render target on some drivers).
+  int major = 0;
+  int minor = 0;
+  renWin->GetOpenGLVersion(major, minor);
+  if (major < 3)
+  {
+    why = "OpenGL " + std::to_string(major) + "." + std::to_string(minor) +
+      " has no integer textures (3.0 needed)";
+    return false;
+  }
+  const int maxSize = vtkTextureObject::GetMaximumTextureSize(renWin);
+  if (maxSize > 0 && size > maxSize)
+  {
+    why = "a shadow map of " + std::to_string(size) + "^2 texels exceeds this GL's maximum " +
+      "texture size " + std::to_string(maxSize);
+    return false;
+  }
+  return true;
+}
+
+void vtkDTILineShadowMap::WorldToLight(
+  const double towardLight[3], const double center[3], double radius, vtkMatrix4x4* result)
+{
+  // Light frame: w toward the light, u and v across the beam. u is built from the world axis
+  // least aligned with w, so the frame depends on the light direction only (a world-fixed light
+  // gives the same map whatever the camera does).
+  const double* w = towardLight;
+  double axis[3] = { 0, 0, 0 };
+  int least = 0;
+  for (int i = 1; i < 3; ++i)
+  {
+    if (std::abs(w[i]) < std::abs(w[least]))
+    {
+      least = i;
+    }
+  }
+  axis[least] = 1;
+  double u[3] = { axis[1] * w[2] - axis[2] * w[1], axis[2] * w[0] - axis[0] * w[2],
+    axis[0] * w[1] - axis[1] * w[0] };
+  const double un = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  for (double& c : u)
+  {
+    c /= un;
+  }
+  const double v[3] = { w[1] * u[2] - w[2] * u[1], w[2] * u[0] - w[0] * u[2],
+    w[0] * u[1] - w[1] * u[0] };
+  const double s = 1.0 / radius;
+  const double* rows[3] = { u, v, w };
+  const double signs[3] = { 1.0, 1.0, -1.0 }; // depth grows away from the light
+  result->Identity();
+  for (int r = 0; r < 3; ++r)
+  {
+    double offset = 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      result->SetElement(r, c, signs[r] * s * rows[r][c]);
+      offset += rows[r][c] * center[c];
+    }
+    result->SetElement(r, 3, -signs[r] * s * offset);
+  }
+}
+
+bool vtkDTILineShadowMap::Allocate(vtkOpenGLRenderWindow* renWin, int size, std::string& error)
+{
+  if (this->IdTexture && this->Size == size && this->IdTexture->GetContext() == renWin)
+  {
+    return true;
+  }
+  this->IdTexture = vtkSmartPointer<vtkTextureObject>::New();
+  this->IdTexture->SetContext(renWin);
+  this->IdTexture->SetInternalFormat(GL_RG32UI);
+  this->IdTexture->SetFormat(GL_RG_INTEGER);
+  this->IdTexture->SetDataType(GL_UNSIGNED_INT);
+  this->IdTexture->SetMinificationFilter(vtkTextureObject::Nearest);
+  this->IdTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
+  this->IdTexture->SetWrapS(vtkTextureObject::ClampToEdge);
+  this->IdTexture->SetWrapT(vtkTextureObject::ClampToEdge);
+  this->DepthTexture = vtkSmartPointer<vtkTextureObject>::New();
+  this->DepthTexture->SetContext(renWin);
+  this->DepthTexture->SetMinificationFilter(vtkTextureObject::Nearest);
+  this->DepthTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
+  this->DepthTexture->SetWrapS(vtkTextureObject::ClampToEdge);
+  this->DepthTexture->SetWrapT(vtkTextureObject::ClampToEdge);
+  const auto n = static_cast<unsigned int>(size);
+  if (!this->IdTexture->Allocate2D(n, n, 2, VTK_UNSIGNED_INT) ||
+    !this->DepthTexture->AllocateDepth(n, n, vtkTextureObject::Float32))
+  {
+    error = "could not allocate the " + std::to_string(size) + "^2 shadow map textures";
+    this->IdTexture = nullptr;
+    this->DepthTexture = nullptr;
+    this->Size = 0;
+    return false;
+  }
+  this->Size = size;
+  return true;
+}
+
+bool vtkDTILineShadowMap::Render(vtkOpenGLRenderWindow* renWin,
+  vtkOpenGLVertexBufferObjectGroup* vbos, vtkOpenGLIndexBufferObject* ibo, int numberOfVertices,
+  const float modelToLight[16], int size, float lineWidth, std::string& error)
+{
+  if (!this->Allocate(renWin, size, error))
+  {
+    return false;
+  }
+  vtkOpenGLState* state = renWin->GetState();
+  vtkOpenGLState::ScopedglViewport savedViewport(state);
+  vtkOpenGLState::ScopedglDepthMask savedDepthMask(state);
+  vtkOpenGLState::ScopedglDepthFunc savedDepthFunc(state);
+  vtkOpenGLState::ScopedglColorMask savedColorMask(state);
+  vtkOpenGLState::ScopedglEnableDisable savedDepthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable savedBlend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable savedScissor(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglEnableDisable savedCull(state, GL_CULL_FACE);
+
+  this->Framebuffer->SetContext(renWin);
+  this->Framebuffer->SaveCurrentBindingsAndBuffers();
+  this->Framebuffer->Bind();
+  this->Framebuffer->AddColorAttachment(0, this->IdTexture);
+  this->Framebuffer->AddDepthAttachment(this->DepthTexture);
+  this->Framebuffer->ActivateDrawBuffers(1);
+  const char* status = nullptr;
+  if (!vtkOpenGLFramebufferObject::GetFrameBufferStatus(GL_FRAMEBUFFER, status))
+  {
+    error = std::string("the shadow map framebuffer (GL_RG32UI + depth) is incomplete: ") +
+      (status ? status : "unknown reason");
+    this->Framebuffer->RestorePreviousBindingsAndBuffers();
+    return false;
+  }
+  this->Framebuffer->Start(size, size); // viewport; also disables blending and depth test
+  state->vtkglEnable(GL_DEPTH_TEST);
+  state->vtkglDepthFunc(GL_LESS);
+  state->vtkglDepthMask(GL_TRUE);
+  state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  state->vtkglDisable(GL_CULL_FACE);
+  // Integer attachments must be cleared with glClearBufferuiv (glClear's float colour is
+  // undefined for them); 0 means "no line here".
+  const GLuint noLine[4] = { 0, 0, 0, 0 };
+  const GLfloat farthest = 1.0f;
+  glClearBufferuiv(GL_COLOR, 0, noLine);
+  glClearBufferfv(GL_DEPTH, 0, &farthest);
+
+  this->Program =
+    renWin->GetShaderCache()->ReadyShaderProgram(dtiShadowMapVS, dtiShadowMapFS, "");
+  bool ok = this->Program != nullptr;
+  if (ok)
+  {
+    this->Program->SetUniformMatrix4x4("dtiMCLightMatrix", const_cast<float*>(modelToLight));
+    // The VBOs may have been rebuilt since the last map: bind them afresh.
+    this->VAO->ReleaseGraphicsResources();
+    this->VAO->Bind();
+    vbos->AddAllAttributesToVAO(this->Program, this->VAO);
+    state->vtkglLineWidth(lineWidth);
+    ibo->Bind();
+    glDrawRangeElements(GL_LINES, 0, static_cast<GLuint>(numberOfVertices - 1),
+      static_cast<GLsizei>(ibo->IndexCount), GL_UNSIGNED_INT, nullptr);
+    ibo->Release();
+    this->VAO->Release();
+  }
+  else
+  {
+    error = "the shadow map shaders did not compile";
+  }
+  this->Framebuffer->RemoveColorAttachment(0);
+  this->Framebuffer->RemoveDepthAttachment();
+  this->Framebuffer->UnBind();
+  this->Framebuffer->RestorePreviousBindingsAndBuffers();
+  return ok;
+}
+
+void vtkDTILineShadowMap::ReleaseGraphicsResources(vtkWindow* win)
+{
+  this->Framebuffer->ReleaseGraphicsResources(win);
+  if (this->IdTexture)
+  {
+    this->IdTexture->ReleaseGraphicsResources(win);
+  }
+  if (this->DepthTexture)
+  {
+    this->DepthTexture->ReleaseGraphicsResources(win);
+  }
+  this->IdTexture = nullptr;
+  this->DepthTexture = nullptr;
+  this->VAO->ReleaseGraphicsResources();
+  this->Program = nullptr;
+  this->Size = 0;
+}

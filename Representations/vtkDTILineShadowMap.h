@@ -1,0 +1,82 @@
+/**
+ * @class vtkDTILineShadowMap
+ * @brief The id shadow map of Peeters et al. 2006, section 4.2: the lines seen from the light,
+ * each texel holding the id of the nearest line (fiber id + 1, segment id; 0 = empty).
+ *
+ * Private helper of vtkDTIIlluminatedLinesMapper. The light is directional: the map is an
+ * orthographic view along the light direction fitted to the bounding sphere of the data, so
+ * its resolution changes the shadows' sharpness, never their position. Colour attachment:
+ * GL_RG32UI (exact integers, far beyond the 2^24 that a float encoding could hold). Depth
+ * attachment: GL_DEPTH_COMPONENT32F, used for the depth test of this pass and, in the main pass,
+ * only to tell whether the line stored at a texel is in front of the fragment or behind it (the
+ * ids alone decide self-shadowing, so no depth bias is involved).
+ */
+#pragma once
+
+#include <vtkNew.h>
+#include <vtkObject.h>
+#include <vtkSmartPointer.h>
+
+#include <array>
+#include <string>
+
+class vtkMatrix4x4;
+class vtkOpenGLFramebufferObject;
+class vtkOpenGLIndexBufferObject;
+class vtkOpenGLRenderWindow;
+class vtkOpenGLVertexArrayObject;
+class vtkOpenGLVertexBufferObjectGroup;
+class vtkShaderProgram;
+class vtkTextureObject;
+class vtkWindow;
+
+class vtkDTILineShadowMap : public vtkObject
+{
+public:
+  static vtkDTILineShadowMap* New();
+  vtkTypeMacro(vtkDTILineShadowMap, vtkObject);
+
+  /// Whether this context can hold a map of `size`^2 texels; if not, `why` says what is missing.
+  static bool IsSupported(vtkOpenGLRenderWindow* renWin, int size, std::string& why);
+
+  /**
+   * World -> light clip coordinates (row-major, column vectors) for a light in the direction
+   * `towardLight` (unit) and data inside the sphere (`center`, `radius`): x, y across the
+   * light beam, z along it (-1 nearest the light), all in [-1, 1] inside the sphere.
+   */
+  static void WorldToLight(
+    const double towardLight[3], const double center[3], double radius, vtkMatrix4x4* result);
+
+  /**
+   * Renders the lines (GL_LINES of `ibo` over the attributes "vertexMC" and "dtiFiberIdsMC" of
+   * `vbos`) into the map, `size`^2 texels, lines `lineWidth` texels wide. `modelToLight` is
+   * the matrix the shaders use (already transposed for GL). Restores the GL state it changes.
+   * Returns false, with `error` set, when the framebuffer cannot be completed.
+   */
+  bool Render(vtkOpenGLRenderWindow* renWin, vtkOpenGLVertexBufferObjectGroup* vbos,
+    vtkOpenGLIndexBufferObject* ibo, int numberOfVertices, const float modelToLight[16], int size,
+    float lineWidth, std::string& error);
+
+  vtkTextureObject* GetIdTexture() { return this->IdTexture; }
+  vtkTextureObject* GetDepthTexture() { return this->DepthTexture; }
+  int GetSize() const { return this->Size; }
+
+  void ReleaseGraphicsResources(vtkWindow* win);
+
+protected:
+  vtkDTILineShadowMap();
+  ~vtkDTILineShadowMap() override;
+
+private:
+  vtkDTILineShadowMap(const vtkDTILineShadowMap&) = delete;
+  void operator=(const vtkDTILineShadowMap&) = delete;
+
+  bool Allocate(vtkOpenGLRenderWindow* renWin, int size, std::string& error);
+
+  vtkNew<vtkOpenGLFramebufferObject> Framebuffer;
+  vtkSmartPointer<vtkTextureObject> IdTexture;
+  vtkSmartPointer<vtkTextureObject> DepthTexture;
+  vtkNew<vtkOpenGLVertexArrayObject> VAO;
+  vtkShaderProgram* Program = nullptr; // owned by the window's shader cache
+  int Size = 0;
+};

@@ -1,0 +1,520 @@
+#!/usr/bin/python3
+"""Error against run time of fiber tracking: our integrators (build/bin/BenchTracking) and Teem's
+`tend fiber` (euler, midpoint = RK2, rk4) on the same field, seeds and steps.
+
+Usage (from the top of the tree, after building):
+    /usr/bin/python3 Testing/Benchmarks/tracking_benchmark.py [--build build] [--repeat 5]
+Writes docs/tracking-accuracy.md (tables) and docs/tracking-accuracy.png (log-log plot).
+
+Field: the Circles phantom of issue 4 (64 x 64 x 8 voxels of 1 mm, eigenvalues 1.7, 0.3, 0.3
+e-3 mm^2/s, isotropic within 0.707 mm of the axis), 1000 seeds at radii 2-28 mm (z = 0,
+golden-angle azimuths), 60 mm each way, FA stop 0.1. Error: distance of every fiber point to
+the exact circle through its seed (mean and max over all points).
+"""
+import argparse
+import csv
+import io
+import os
+import platform
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+STEPS = [2.0, 1.0, 0.5, 0.25, 0.125]
+
+
+def circle_field():
+    """The Circles phantom's voxel tensors (same formula as Filters/Core/DTIPhantom.cxx)."""
+    n = (64, 64, 8)
+    o = np.array([-31.5, -31.5, -3.5])
+    k, j, i = np.meshgrid(np.arange(n[2]), np.arange(n[1]), np.arange(n[0]), indexing="ij")
+    x, y = o[0] + i, o[1] + j
+    r = np.hypot(x, y)
+    r0 = 0.5 * np.sqrt(2.0)
+    l1, l2 = 1.7e-3, 0.3e-3
+    safe = np.maximum(r, 1e-30)
+    px, py = np.where(r > r0, -y / safe, 0), np.where(r > r0, x / safe, 0)
+    d = np.zeros(x.shape + (3, 3))
+    for a in range(3):
+        d[..., a, a] = l2
+    d[..., 0, 0] += (l1 - l2) * px * px
+    d[..., 0, 1] += (l1 - l2) * px * py
+    d[..., 1, 0] += (l1 - l2) * px * py
+    d[..., 1, 1] += (l1 - l2) * py * py
+    d[r <= r0] = np.eye(3) * (l1 + 2 * l2) / 3
+    return n, o, d
+
+
+def seeds(count=1000):
+    g = np.pi * (3 - np.sqrt(5))
+    i = np.arange(count)
+    r = 2 + 26 * i / (count - 1)
+    return np.stack([r * np.cos(g * i), r * np.sin(g * i), 0 * i], axis=1), r
+
+
+def write_teem_inputs(folder, seed_points, field=None):
+    """field: (n, origin, spacing, d) as in tracking_peers.py; default the circles."""
+    if field is None:
+        n, o, d = circle_field()
+        spacing = (1.0, 1.0, 1.0)
+    else:
+        n, o, spacing, d = field
+    values = np.stack([np.ones(d.shape[:3]), d[..., 0, 0], d[..., 0, 1], d[..., 0, 2],
+                       d[..., 1, 1], d[..., 1, 2], d[..., 2, 2]], axis=-1).astype(np.float32)
+    # NRRD: voxel centre i sits at space origin + i * space direction (node-centred), the same
+    # convention as vtkImageData points: checked by the errors below (a half-voxel offset would
+    # cost ~0.5 mm).
+    header = ("NRRD0004\ntype: float\ndimension: 4\nspace: right-anterior-superior\n"
+              "sizes: 7 %d %d %d\nspace directions: none (%r,0,0) (0,%r,0) (0,0,%r)\n"
+              "kinds: 3D-masked-symmetric-matrix domain domain domain\nendian: little\n"
+              "encoding: raw\nspace origin: (%r,%r,%r)\n\n"
+              % (tuple(n) + tuple(float(x) for x in spacing) + tuple(float(x) for x in o)))
+    with open(os.path.join(folder, "circle.nrrd"), "wb") as f:
+        f.write(header.encode() + values.tobytes())
+    for name, pts in (("seeds.nrrd", seed_points), ("seed1.nrrd", seed_points[500:501])):
+        with open(os.path.join(folder, name), "w") as f:
+            f.write("NRRD0004\ntype: double\ndimension: 2\nsizes: 3 %d\nencoding: ascii\n\n"
+                    % len(pts))
+            f.write("\n".join("%.17g %.17g %.17g" % tuple(p) for p in pts) + "\n")
+
+
+def read_limn_vtk(path):
+    """Points and polylines of Teem's ASCII limnPolyData .vtk output."""
+    with open(path) as f:
+        tokens = f.read().split()
+    at = tokens.index("POINTS")
+    count = int(tokens[at + 1])
+    pts = np.array(tokens[at + 3: at + 3 + 3 * count], dtype=float).reshape(-1, 3)
+    at = tokens.index("LINES")
+    cells, size = int(tokens[at + 1]), int(tokens[at + 2])
+    flat = np.array(tokens[at + 3: at + 3 + size], dtype=np.int64)
+    lines, k = [], 0
+    for _ in range(cells):
+        m = flat[k]
+        lines.append(flat[k + 1: k + 1 + m])
+        k += m + 1
+    return pts, lines
+
+
+def child_cpu():
+    """CPU seconds (user + system) of the finished children so far."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def timed_run(cmd, cwd):
+    """(wall seconds, CPU seconds) of one subprocess run."""
+    cpu, start = child_cpu(), time.perf_counter()
+    subprocess.run(cmd, cwd=cwd, check=True, capture_output=True)
+    return time.perf_counter() - start, child_cpu() - cpu
+
+
+def medians(runs):
+    runs = list(runs)
+    return statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)
+
+
+def teem_run(folder, method, step, seed_file, out, length=60):
+    return timed_run(["teem-tend", "fiber", "-i", "circle.nrrd", "-ns", seed_file, "-wsp", "-ap",
+                      "-n", method, "-k", "tent", "-step", str(step), "-stop",
+                      "aniso:fa,0.1", "len:%g" % length, "steps:100000", "-o", out], folder)
+
+
+def teem(method, step, folder, repeat, seed_radii):
+    def run(seed_file, out):
+        return teem_run(folder, method, step, seed_file, out)
+    full, full_cpu = medians(run("seeds.nrrd", "out.vtk") for _ in range(repeat))
+    one, one_cpu = medians(run("seed1.nrrd", "one.vtk") for _ in range(repeat))
+    pts, lines = read_limn_vtk(os.path.join(folder, "out.vtk"))
+    errors = []
+    # limnPolyData keeps the seed order; one line per seed.
+    for line, r0 in zip(lines, seed_radii):
+        p = pts[line]
+        errors.append(np.hypot(np.hypot(p[:, 0], p[:, 1]) - r0, p[:, 2]))
+    errors = np.concatenate(errors)
+    seconds = max(full - one, 1e-9)
+    cpu = max(full_cpu - one_cpu, 1e-9)
+    return dict(field="grid1mm", method="teem-" + method, step_mm=step, threads=1,
+                seconds=seconds, points=len(pts), points_per_s=len(pts) / seconds,
+                points_per_cpu_s=len(pts) / cpu,
+                mean_error_mm=errors.mean(), max_error_mm=errors.max(), lines=len(lines))
+
+
+# Peers' steps: tckgen Tensor_Det fits a tensor to 61 interpolated signals at every stage
+# (~15 s for 1000 seeds at 0.5 mm with -rk4 here), so its finest steps are left out.
+PEER_STEPS = {"Tensor_Det": [2.0, 1.0, 0.5], "FACT": STEPS, "dipy": STEPS}
+
+
+def circle_errors(lines, seeds):
+    errors = []
+    for line, seed in zip(lines, seeds):
+        if seed is None:
+            continue
+        p = np.asarray(line, dtype=float)
+        errors.append(np.hypot(np.hypot(p[:, 0], p[:, 1]) - np.hypot(seed[0], seed[1]),
+                               p[:, 2] - seed[2]))
+    errors = np.concatenate(errors)
+    return errors.mean(), errors.max()
+
+
+def peer_row(method, step, threads, lines, seeds, seconds, cpu, timed_points):
+    mean, worst = circle_errors(lines, seeds)
+    return dict(field="grid1mm", method=method, step_mm=step, threads=threads, seconds=seconds,
+                points=sum(len(l) for l in lines), points_per_s=timed_points / seconds,
+                points_per_cpu_s=timed_points / cpu,
+                mm=timed_points * step, mean_error_mm=mean, max_error_mm=worst,
+                lines=len(lines))
+
+
+def mrtrix_and_dipy(folder, seed_points, repeat):
+    import tracking_peers as tp
+    n, o, d = circle_field()
+    field = (n, o, (1.0, 1.0, 1.0), d)
+    tp.write_inputs(folder, field, seed_points)
+    rows = []
+    for label, algorithm, rk4 in (("mrtrix-tensor_det", "Tensor_Det", False),
+                                  ("mrtrix-tensor_det-rk4", "Tensor_Det", True),
+                                  ("mrtrix-fact", "FACT", False)):
+        for step in PEER_STEPS[algorithm]:
+            lines, seeds, seconds, cpu, points = tp.mrtrix(folder, algorithm, rk4, step, 60,
+                                                           repeat, timed_run)
+            rows.append(peer_row(label, step, 2, lines, seeds, seconds, cpu, points))
+            print_row(rows[-1])
+    for step in PEER_STEPS["dipy"]:
+        lines, seeds, seconds, cpu = tp.dipy_eudx(field, seed_points, step, 60, repeat)
+        rows.append(peer_row("dipy-eudx", step, 1, lines, seeds, seconds, cpu,
+                             sum(len(l) for l in lines)))
+        print_row(rows[-1])
+    return rows
+
+
+def conventions_check(folder):
+    """Every peer on the straight oblique bundle (tracking_peers.oblique_field): distance of
+    its points to the exact line through the seed."""
+    import tracking_peers as tp
+    field, seed_points = tp.oblique_field(), tp.oblique_seeds()
+    tp.write_inputs(folder, field, seed_points)
+    write_teem_inputs(folder, seed_points, field)
+    rows = []
+    teem_run(folder, "rk4", 0.5, "seeds.nrrd", "out.vtk", length=20)
+    pts, lines = read_limn_vtk(os.path.join(folder, "out.vtk"))
+    rows.append(("teem-rk4", len(lines)) + tp.line_errors([pts[l] for l in lines], seed_points))
+    for label, algorithm, rk4 in (("mrtrix-tensor_det", "Tensor_Det", False),
+                                  ("mrtrix-tensor_det-rk4", "Tensor_Det", True),
+                                  ("mrtrix-fact", "FACT", False)):
+        lines, seeds, _, _, _ = tp.mrtrix(folder, algorithm, rk4, 0.5, 20, 1, timed_run,
+                                          timed=False)
+        rows.append((label, len(lines)) + tp.line_errors(lines, seeds))
+    lines, seeds, _, _ = tp.dipy_eudx(field, seed_points, 0.5, 20, 1)
+    rows.append(("dipy-eudx", len(lines)) + tp.line_errors(lines, seeds))
+    for r in rows:
+        print("conventions %s: %d fibers, mean %.2e max %.2e mm, %.0f%% through the seed" % (
+            r[0], r[1], r[2], r[3], 100 * r[4]))
+    return rows
+
+
+def print_row(r):
+    print("%s %g: %.3g points/s, mean %.2e max %.2e (%d lines)" % (
+        r["method"], r["step_mm"], r["points_per_s"], r["mean_error_mm"], r["max_error_mm"],
+        r["lines"]))
+
+
+def ours(build, repeat):
+    out = subprocess.run([os.path.join(build, "bin", "BenchTracking"), "--repeat", str(repeat)],
+                         check=True, capture_output=True, text=True).stdout
+    rows = list(csv.DictReader(io.StringIO(out)))
+    for r in rows:
+        for k in r:
+            if k not in ("field", "method"):
+                r[k] = float(r[k])
+    return rows
+
+
+def machine():
+    cpu = "unknown CPU"
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    return "%s, %d logical CPUs, %s" % (cpu, os.cpu_count(), platform.platform())
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--peer-repeat", type=int, default=3,
+                        help="repetitions of each MRtrix3 / DIPY run (they are slow)")
+    a = parser.parse_args()
+    seed_points, seed_radii = seeds()
+    rows = ours(a.build, a.repeat)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    peers = []
+    with tempfile.TemporaryDirectory() as folder:
+        write_teem_inputs(folder, seed_points)
+        for method in ("euler", "midpoint", "rk4"):
+            for step in STEPS:
+                peers.append(teem(method, step, folder, a.repeat, seed_radii))
+                print_row(peers[-1])
+        peers += mrtrix_and_dipy(folder, seed_points, a.peer_repeat)
+    with tempfile.TemporaryDirectory() as folder:
+        check = conventions_check(folder)
+    write_report(rows, peers, check, a.repeat, a.peer_repeat)
+
+
+def targets(rows, peers):
+    """The issue's speed target, from this run: step 0.5 mm, ours on 2 threads."""
+    def find(sel, method, threads=None):
+        for r in sel:
+            if r["method"] == method and r["step_mm"] == 0.5 and r["field"] == "grid1mm" and (
+                    threads is None or int(r["threads"]) == threads):
+                return r
+        return None
+    us = find(rows, "rk4", 2)
+    lines = []
+    for method, factor, peer_threads in (("teem-rk4", 10, 1), ("mrtrix-tensor_det-rk4", 15, 2)):
+        peer = find(peers, method)
+        if not (us and peer):
+            lines.append("- %s: no row at 0.5 mm in this run" % method)
+            continue
+        accurate = us["mean_error_mm"] <= peer["mean_error_mm"] * 1.001 and (
+            us["max_error_mm"] <= peer["max_error_mm"] * 1.001)
+        wall = us["points_per_s"] / peer["points_per_s"]
+        # 2-thread rates had each thread had a core: 2 x points per CPU second (the peer's
+        # thread count likewise); an estimate, since this machine could not give them cores.
+        cpu = 2 * us["points_per_cpu_s"] / (peer_threads * peer["points_per_cpu_s"])
+        lines.append(
+            "- against %s at 0.5 mm (mean %.2e, max %.2e mm; ours rk4 %.2e, %.2e mm: %s "
+            "error): wall clock, ours on 2 threads %.3g points/s against %.3g: **%.1fx**; "
+            "CPU-normalised (2 x points per CPU s against %d x): %.3g against %.3g: **%.1fx**. "
+            "Target >= %dx with no larger error: **%s** by wall clock, **%s** CPU-normalised" % (
+                method, peer["mean_error_mm"], peer["max_error_mm"], us["mean_error_mm"],
+                us["max_error_mm"], "no larger" if accurate else "LARGER", us["points_per_s"],
+                peer["points_per_s"], wall, peer_threads, 2 * us["points_per_cpu_s"],
+                peer_threads * peer["points_per_cpu_s"], cpu, factor,
+                "met" if wall >= factor and accurate else "not met",
+                "met" if cpu >= factor and accurate else "not met"))
+    fact = find(peers, "mrtrix-fact")
+    if us and fact:
+        lines.append("- against MRtrix3 FACT (%.3g points/s, mean error %.2e mm): ours rk4 is "
+                     "%.2fx its speed at %.0fx smaller mean error" % (
+                         fact["points_per_s"], fact["mean_error_mm"],
+                         us["points_per_s"] / fact["points_per_s"],
+                         fact["mean_error_mm"] / us["mean_error_mm"]))
+    # Adaptive method: for each tolerance, is it cheaper per mm than every fixed step that is
+    # at least as accurate (mean error), on the same thread count?
+    def per_mm(r):
+        return r["seconds"] / (120.0 * r["fibers"])
+    fixed = [r for r in rows if r["field"] == "grid1mm" and r["method"] != "rk45"
+             and int(r["threads"]) == 2]
+    for r in [r for r in rows if r["field"] == "grid1mm" and r["method"] == "rk45"
+              and int(r["threads"]) == 2]:
+        rivals = [f for f in fixed if f["mean_error_mm"] <= r["mean_error_mm"]]
+        best = min(rivals, key=per_mm) if rivals else None
+        lines.append(
+            "- adaptive rk45, tolerance %g mm: mean error %.2e mm at %.2e s/mm; the cheapest "
+            "fixed step at least as accurate: %s: **%s**" % (
+                r["tolerance_mm"], r["mean_error_mm"], per_mm(r),
+                "%s %g mm at %.2e s/mm" % (best["method"], best["step_mm"], per_mm(best))
+                if best else "none",
+                "adaptive cheaper" if (best is None or per_mm(r) < per_mm(best))
+                else "fixed step cheaper"))
+    return "\n".join(lines)
+
+
+def write_report(rows, peers, check, repeat=5, peer_repeat=3):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    docs = os.path.join(ROOT, "docs")
+
+    def mm_of(r):
+        # Ours and Teem: every seed gives one fiber of 2 x 60 mm here (no stop on this field).
+        # MRtrix3: the millimetres its timed points stand for (points minus the baseline's).
+        return r["mm"] if "mm" in r else 120.0 * (r.get("fibers") or r.get("lines"))
+
+    def per_mm(r):
+        return r["seconds"] / mm_of(r)
+
+    date = time.strftime("%Y-%m-%d %H:%M %Z")
+    timed = [r for r in rows if r["field"] == "grid1mm"]
+    fig, ax = plt.subplots(figsize=(8, 6))
+    styles = {"euler": ("o-", "C0"), "rk2": ("s-", "C1"), "rk4": ("^-", "C2"),
+              "rk45": ("D-", "C3")}
+    for method, (style, colour) in styles.items():
+        for threads in (1, 2):
+            sel = [r for r in timed if r["method"] == method and r["threads"] == threads]
+            if sel:
+                ax.loglog([per_mm(r) for r in sel],
+                          [r["mean_error_mm"] for r in sel], style,
+                          color=colour,
+                          label="ours %s, %d thread%s" % (method, threads, "s" * (threads > 1)),
+                          alpha=1.0 if threads == 2 else 0.5)
+    for method, style, colour, threads in (
+            ("teem-euler", "o--", "k", 1), ("teem-midpoint", "s--", "k", 1),
+            ("teem-rk4", "^--", "k", 1), ("mrtrix-tensor_det", "v:", "C4", 2),
+            ("mrtrix-tensor_det-rk4", "^:", "C4", 2), ("mrtrix-fact", "x:", "C5", 2),
+            ("dipy-eudx", "P-.", "C6", 1)):
+        sel = [r for r in peers if r["method"] == method]
+        if sel:
+            ax.loglog([per_mm(r) for r in sel],
+                      [r["mean_error_mm"] for r in sel], style, color=colour, alpha=0.7,
+                      label="%s (%d thread%s)" % (method, threads, "s" * (threads > 1)))
+    floor = [r for r in rows if r["field"] == "grid1mm" and r["method"] == "rk4" and r["step_mm"] == 0.125]
+    if floor:
+        ax.axhline(floor[0]["mean_error_mm"], color="k", lw=0.5, ls=":")
+    ax.set_xlabel("run time per mm of fiber (s/mm)")
+    ax.set_ylabel("mean distance to the exact circle (mm)")
+    ax.set_title("Circles phantom 64x64x8 @ 1 mm, 1000 seeds, 60 mm each way (%s)" % date[:10])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(docs, "tracking-accuracy.png"), dpi=110)
+
+    def table(sel, with_threads=True):
+        lines = ["| field | method | step (mm) | tolerance (mm) | threads | points | points/s | points per CPU s | s per mm of fiber | mean error (mm) | max error (mm) |",
+                 "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in sel:
+            mm = mm_of(r)
+            lines.append("| %s | %s | %g | %s | %s | %d | %.3g | %.3g | %s | %.2e | %.2e |" % (
+                r["field"], r["method"], r["step_mm"],
+                "%g" % r["tolerance_mm"] if r.get("tolerance_mm") else "",
+                int(r["threads"]) if r.get("threads") else "", r["points"],
+                r["points_per_s"] if r.get("points_per_s") else float("nan"),
+                r["points_per_cpu_s"] if r.get("points_per_cpu_s") else float("nan"),
+                "%.2e" % (r["seconds"] / mm) if mm and r.get("seconds") else "",
+                r["mean_error_mm"], r["max_error_mm"]))
+        return "\n".join(lines)
+
+    with open(os.path.join(docs, "tracking-accuracy.md"), "w") as f:
+        check_table = "\n".join(
+            ["| peer | fibers | mean distance (mm) | max distance (mm) | fibers through their seed |",
+             "|---|---|---|---|---|"] +
+            ["| %s | %d | %.2e | %.2e | %.0f%% |" % (r[0], r[1], r[2], r[3], 100 * r[4])
+             for r in check])
+        f.write(REPORT.format(date=date, machine=machine(), targets=targets(rows, peers),
+                              repeat=repeat, peer_repeat=peer_repeat,
+                              arguments="".join(" " + x for x in sys.argv[1:]),
+                              load="%.1f" % os.getloadavg()[0],
+                              check=check_table, timed=table(timed), peers=table(peers),
+                              accuracy=table([r for r in rows if r["field"] != "grid1mm"])))
+
+
+REPORT = """# Fiber tracking: error against run time
+
+Generated by `/usr/bin/python3 Testing/Benchmarks/tracking_benchmark.py{arguments}` on
+{date}, on {machine}. This is a **shared 2-core VM**: other helpers' builds ran at the same time
+(load average {load} at the end of the run), so a process got well under one core and
+wall-clock rates are low and noisy for every tool alike; every time is the median of {repeat}
+runs (ours, Teem) or {peer_repeat} (MRtrix3, DIPY). The column "points per CPU s" divides by the CPU time the run used instead
+(all threads together): it does not depend on how much of the machine the run was given, so
+it is the fairer column for comparing tools measured here. Plot:
+[tracking-accuracy.png](tracking-accuracy.png) (run time per mm of fiber, wall clock).
+
+## Targets (issue 4), from this run
+
+{targets}
+
+Wall-clock rates on 2 threads cannot show a speed-up from the second thread on this machine
+while it is overloaded (ours 1 and 2 threads give the same wall time and the same total CPU
+time in the table below: the threads do not cost each other CPU time, they share a busy
+machine). The CPU-normalised factor assumes that 2 threads on 2 free cores give 2x one
+thread's points per CPU s; that could not be measured here. The adaptive-method
+target (a stated error for less time per mm than any fixed step) is the list of rk45 lines
+above: for each tolerance, the mean error it gave and the cheapest fixed step that did as well.
+
+## Workload (issue 4)
+
+Circles phantom, 64 x 64 x 8 voxels of 1 mm, eigenvalues (1.7, 0.3, 0.3) e-3 mm^2/s (isotropic
+within 0.707 mm of the axis); 1000 seeds at radii 2-28 mm (z = 0, golden-angle azimuths), traced
+60 mm each way, FA stop 0.1, no angle stop. Error: the distance of every fiber point to the exact
+circle through its seed, mean and max over all points (241 000 points at step 0.5 mm).
+
+- **Ours**: `build/bin/BenchTracking` (`Testing/Cxx/BenchTracking.cxx`): the core tracker
+  (`Filters/Core/DTITracker.h`), the same code as the DTI Fiber Tracking filter, timed in the
+  process around the tracking loop (positions only, as the peers output). Threads:
+  `std::thread`, seeds dealt round-robin, one cache-line-aligned buffer per thread.
+- **Teem** `teem-tend fiber -k tent -n euler|midpoint|rk4 -step h -stop aniso:fa,0.1 len:60`,
+  world-space seeds and output (`-wsp -ap`), the same tensors written as a
+  `3D-masked-symmetric-matrix` NRRD. Time: the whole run minus a one-seed run (start-up, reading
+  the volume, writing the ASCII output of one fiber), single-threaded (Teem has no threads). Its
+  output has 6 significant digits (ASCII float), i.e. ~3e-5 mm at 28 mm: below every error shown.
+- **MRtrix3 3.0.3** `tckgen -nthreads 2 -step h -angle 89 -cutoff 0.1 -minlength 0
+  -maxlength 120` (its length limit is on the whole streamline, tracked both ways from the
+  seed), with `-algorithm Tensor_Det` (with and without `-rk4`) on a DWI series synthesized from
+  the voxel tensors, S = S0 exp(-b g^T D g), S0 = 1000, one b = 0 and 60 directions at
+  b = 1000 s/mm^2 (Fibonacci hemisphere; `-grad` table in scanner coordinates), NIfTI float32;
+  and `-algorithm FACT` on the 3-volume image e1 x FA (FACT's cutoff acts on the vector's
+  length, so that is the FA stop). Seeds: MRtrix3 3.0.3 has no seed list, so each of the 1000
+  seeds is its own `-seed_grid_per_voxel sN.nii 1` option on one command line, sN.nii a 3x3x3
+  mask whose only set voxel is centred on the seed (1 seed per voxel sits at the voxel's
+  centre: exactly the seed, to the float32 of the NIfTI affine, ~1e-6 mm; a 1x1x1 mask gives
+  no seed in tckgen 3.0.3, found by trying). `-output_seeds` maps each streamline to its seed
+  (the 2-thread output is not in seed order). Time: loading 1000 seed masks costs tckgen
+  ~5 s, far more than its tracking, and a one-seed run would not subtract it; so the baseline
+  is the same command with `-maxlength` of one step, and the rate is (points - baseline
+  points) / (time - baseline time). Tensor_Det is run at 2, 1, 0.5 mm only (its finer steps
+  take minutes here).
+- **DIPY 1.6** `LocalTracking` (fixed step, Euler) with the EuDX direction getter
+  (`PeaksAndMetrics`, one peak per voxel: the voxel's exact e1; EuDX takes peaks as sphere
+  vertices, so the "sphere" is the set of all voxels' e1, no discretisation; EuDX interpolates
+  the 8 neighbours' peaks trilinearly), `ThresholdStoppingCriterion(FA, 0.1)`, seeds in world
+  coordinates with the image affine, `maxlen` = 60 mm / h steps per half. Single-threaded, timed
+  in the process around the tracking. DIPY 1.6 starts the backward half from the last forward
+  direction, not the seed's (known, issue 4): on closed circles that half retraces the forward
+  one, so its points still lie on the circle and the error is unaffected.
+
+## Conventions reconciled
+
+- Voxel centres: in NRRD with `space directions` and `space origin`, sample i sits at origin + i
+  direction; in NIfTI the affine maps index i to the centre of voxel i; DIPY's voxel
+  coordinates have voxel centres at integers; in vtkImageData point i sits at origin + i
+  spacing. All node-centred; the circles' origin is -31.5 mm so the box of voxel centres is
+  centred at 0.
+- Space: NRRD `right-anterior-superior`, NIfTI sform (RAS, scanner space, which is what `.tck`
+  stores and nibabel returns), ours: all the same world coordinates, no flip anywhere; tensors,
+  gradient table and e1 in that same frame (no measurement frame).
+- Tensor order: NRRD xx xy xz yy yz zz after the mask value; ours VTK (row-major 9 / XX YY ZZ XY
+  YZ XZ).
+- How checked: (1) on the circles every peer's first-order or RK4 error equals ours for the
+  same method (Teem rk4 = ours rk4, DIPY Euler = ours Euler; a half-voxel offset would cost
+  ~0.5 mm); (2) circles around the z axis do not notice a flip x -> -x, y -> -y or a swap of
+  x and y, so a second field checks that: a straight oblique bundle along (0.6, 0.7, 0.4),
+  voxels 1 x 1 x 2 mm, 48 x 40 x 16, origin (5, -7, 3), 100 random seeds, step 0.5 mm, 20 mm each
+  way. Every peer's points lie on the exact line through their seed (a flipped or swapped axis,
+  a misread spacing or a shifted voxel centre would put them millimetres off):
+
+{check}
+
+  Ours on the same kind of field (oblique bundle along (1, 2, 3), spacing 0.5 x 1 x 1.5 mm, and
+  a rotated direction matrix) is tested in `Testing/Python/TestFiberTrackingPhantoms.py`.
+- Step: all in mm of world space; Teem's midpoint method is our Runge-Kutta 2.
+
+## Ours, timed (1 mm grid)
+
+{timed}
+
+## Peers: Teem, MRtrix3, DIPY (same field, seeds and steps)
+
+{peers}
+
+## Interpolation against integration error (ours, 1 thread, not timed)
+
+The same circles on refined grids (0.5, 0.25 mm: the sampling error of the trilinear field
+shrinks) and on the closed-form field (`analytic`: no interpolation, the integration error
+alone).
+
+{accuracy}
+"""
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,41 @@
+# libFuzzer harness of the DTI NRRD reader: a CMake project of its own, off the main build, so
+# that the plugin and CI keep building with the default compiler and never need clang.
+#
+#   cmake -S Testing/Fuzz -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang-14 \
+#     -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo
+#   ninja -C build-fuzz
+#   build-fuzz/FuzzNrrdReader -max_total_time=600 -rss_limit_mb=4096 \
+#     build-fuzz/corpus Testing/Fuzz/corpus
+#
+# The reader's own sources (reader, geometry core, tensor orders) are compiled here with
+# -fsanitize=fuzzer,address (coverage and ASan in our code); VTK and Teem are the installed
+# libraries (ASan sees their memory through its allocator and interceptors only).
+cmake_minimum_required(VERSION 3.16)
+project(DTIFibersFuzz LANGUAGES C CXX)
+if (NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "The fuzzer needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+endif ()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(ParaView 5.11 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_path(TEEM_INCLUDE_DIR teem/nrrd.h REQUIRED)
+find_library(TEEM_LIBRARY NAMES teem REQUIRED)
+
+set(root "${CMAKE_CURRENT_SOURCE_DIR}/../..")
+# The export header that vtk_module_add_module would generate for the plugin's module.
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/DTIFibersFiltersModule.h"
+  "#pragma once\n#define DTIFIBERSFILTERS_EXPORT\n")
+add_executable(FuzzNrrdReader
+  FuzzNrrdReader.cxx
+  "${root}/Filters/vtkDTINrrdReader.cxx"
+  "${root}/Filters/Core/DTINrrdGeometry.cxx"
+  "${root}/Filters/Core/DTITensor.cxx")
+target_include_directories(FuzzNrrdReader PRIVATE
+  "${CMAKE_CURRENT_BINARY_DIR}" "${root}/Filters" "${root}/Filters/Core" "${TEEM_INCLUDE_DIR}")
+target_compile_options(FuzzNrrdReader PRIVATE -fsanitize=fuzzer,address -fno-omit-frame-pointer)
+target_link_options(FuzzNrrdReader PRIVATE -fsanitize=fuzzer,address)
+target_link_libraries(FuzzNrrdReader PRIVATE
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel Eigen3::Eigen "${TEEM_LIBRARY}")
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus")
