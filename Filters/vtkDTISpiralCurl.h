@@ -24,6 +24,7 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
+#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkPolyDataAlgorithm.h>
 
@@ -47,6 +48,9 @@ public:
   static vtkDTISpiralCurl* New();
   vtkTypeMacro(vtkDTISpiralCurl, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
+  vtkDTIThreadedProcessRequestMacro();
 
   enum AmplitudeMappings
   {
@@ -109,8 +113,8 @@ public:
 
   ///@{
   /// Keeps the eigen-analysis of the last input (80 bytes per output vertex) so that changing
-  /// only Amplitude, RandomPhase or RandomSeed recomputes the curls without it (about 20x
-  /// faster, docs/spiral-curl.md). The cache is keyed on the input's and the tensor array's
+  /// only Amplitude, RandomPhase or RandomSeed recomputes the curls without it (about 30 times less
+  /// CPU time, docs/spiral-curl.md). The cache is keyed on the input's and the tensor array's
   /// modification times, the amplitude mapping and cp range, and the resampling (a new Frequency
   /// or SamplesPerTurn that resamples the fibers alike, e.g. dense fibers, keeps it). Off:
   /// nothing is kept. Default on.

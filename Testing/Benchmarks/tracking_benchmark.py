@@ -177,6 +177,7 @@ def mrtrix_and_dipy(folder, seed_points, repeat):
     n, o, d = circle_field()
     field = (n, o, (1.0, 1.0, 1.0), d)
     tp.write_inputs(folder, field, seed_points)
+    tp.write_timing_mask(folder, 2.0, 28.0)
     rows = []
     for label, algorithm, rk4 in (("mrtrix-tensor_det", "Tensor_Det", False),
                                   ("mrtrix-tensor_det-rk4", "Tensor_Det", True),
@@ -329,6 +330,12 @@ def targets(rows, peers):
     return "\n".join(lines)
 
 
+def annulus_seeds():
+    import tracking_peers as tp
+    with tempfile.TemporaryDirectory() as folder:
+        return tp.write_timing_mask(folder, 2.0, 28.0)
+
+
 def write_report(rows, peers, check, repeat=5, peer_repeat=3):
     import matplotlib
     matplotlib.use("Agg")
@@ -403,6 +410,7 @@ def write_report(rows, peers, check, repeat=5, peer_repeat=3):
         f.write(REPORT.format(date=date, machine=machine(), targets=targets(rows, peers),
                               repeat=repeat, peer_repeat=peer_repeat,
                               arguments="".join(" " + x for x in sys.argv[1:]),
+                              annulus=annulus_seeds(),
                               load="%.1f" % os.getloadavg()[0],
                               check=check_table, timed=table(timed), peers=table(peers),
                               accuracy=table([r for r in rows if r["field"] != "grid1mm"])))
@@ -458,11 +466,13 @@ circle through its seed, mean and max over all points (241 000 points at step 0.
   mask whose only set voxel is centred on the seed (1 seed per voxel sits at the voxel's
   centre: exactly the seed, to the float32 of the NIfTI affine, ~1e-6 mm; a 1x1x1 mask gives
   no seed in tckgen 3.0.3, found by trying). `-output_seeds` maps each streamline to its seed
-  (the 2-thread output is not in seed order). Time: loading 1000 seed masks costs tckgen
-  ~5 s, far more than its tracking, and a one-seed run would not subtract it; so the baseline
-  is the same command with `-maxlength` of one step, and the rate is (points - baseline
-  points) / (time - baseline time). Tensor_Det is run at 2, 1, 0.5 mm only (its finer steps
-  take minutes here).
+  (the 2-thread output is not in seed order); the errors come from that run. Time: loading
+  1000 seed masks costs tckgen ~5 s, far more than its tracking, and subtracting a one-seed
+  or a one-step run left mostly noise (a first try gave a negative difference for FACT). So
+  the timed workload is one mask on its own 1 mm grid in the plane z = 0 with every grid
+  point at radius 2-28 mm set (the same radii, field, step and length; {annulus} seeds, each
+  at its voxel centre), minus a one-seed run: rate = (points - one-seed points) / (time -
+  one-seed time). Tensor_Det is run at 2, 1, 0.5 mm only (its finer steps take minutes).
 - **DIPY 1.6** `LocalTracking` (fixed step, Euler) with the EuDX direction getter
   (`PeaksAndMetrics`, one peak per voxel: the voxel's exact e1; EuDX takes peaks as sphere
   vertices, so the "sphere" is the set of all voxels' e1, no discretisation; EuDX interpolates

@@ -86,6 +86,21 @@ def write_inputs(folder, field, seed_points):
     return e1, fa
 
 
+def write_timing_mask(folder, inner, outer):
+    """The timing workload of tckgen: one mask on its own 1 mm grid in the plane z = 0, every
+    grid point with inner <= r <= outer set (the radii of the 1000 seeds, ~2450 seeds), seeded
+    once per voxel at its centre. One image instead of 1000: no per-seed loading cost."""
+    import nibabel as nib
+    m = int(np.ceil(outer))
+    x = np.arange(-m, m + 1, dtype=float)
+    r = np.hypot(x[:, None], x[None, :])
+    mask = np.zeros((len(x), len(x), 3), np.uint8)
+    mask[:, :, 1] = (r >= inner) & (r <= outer)
+    nib.save(nib.Nifti1Image(mask, affine_of((-m, -m, -1.0), (1.0, 1.0, 1.0))),
+             os.path.join(folder, "annulus.nii"))
+    return int(mask.sum())
+
+
 def seed_options(folder, indices):
     out = []
     for s in indices:
@@ -110,21 +125,26 @@ def read_output_seeds(path):
 
 
 def mrtrix(folder, algorithm, rk4, step, length, repeat, timed_run, threads=2, timed=True):
-    """tckgen on all seeds, `length` mm per half (-maxlength 2 x length: MRtrix3's limit is on
-    the whole streamline). Returns the streamlines (world mm), the seed of each, the wall and
-    CPU seconds, and the points those seconds bought. timed_run(cmd, cwd) -> (wall, CPU). Time: median whole run minus the median run with the
-    same 1000 seed options and -maxlength of one step: loading 1000 seed masks costs tckgen
-    ~5 s, far more than a one-seed run would subtract, so that baseline takes out start-up,
-    seeding and writing, and leaves the tracking of the extra points."""
+    """tckgen, `length` mm per half (-maxlength 2 x length: MRtrix3's limit is on the whole
+    streamline). Accuracy: one run on the 1000 seeds. Returns those streamlines (world mm), the
+    seed of each, and for the speed the wall and CPU seconds and the points they bought.
+    timed_run(cmd, cwd) -> (wall, CPU).
+
+    Speed: loading 1000 seed masks costs tckgen ~5 s, far more than tracking them, and neither
+    a one-seed run nor a one-step run subtracts it reliably (the difference drowns in the
+    noise). So the timed workload is the annulus mask of write_timing_mask (same field, step,
+    length, radii; ~2450 seeds from one image), median of `repeat` runs, minus the median
+    one-seed run (start-up, loading the DWI): rate = (points - one-seed points) / (time -
+    one-seed time)."""
     import nibabel as nib
     count = len(os.listdir(os.path.join(folder, "seeds")))
     source = ["e1fa.nii"] if algorithm == "FACT" else ["dwi.nii", "-grad", "grad.b"]
 
-    def run(maximum, out):
+    def run(seeding, out):
         cmd = (["tckgen", "-algorithm", algorithm] + source + [out, "-force", "-quiet",
                "-nthreads", str(threads), "-step", str(step), "-angle", "89", "-cutoff", "0.1",
-               "-minlength", "0", "-maxlength", str(maximum), "-output_seeds", out + ".seeds"] +
-               (["-rk4"] if rk4 else []) + seed_options(folder, range(count)))
+               "-minlength", "0", "-maxlength", str(2 * length), "-output_seeds", out + ".seeds"] +
+               (["-rk4"] if rk4 else []) + seeding)
         return timed_run(cmd, folder)
 
     def median(runs):
@@ -134,15 +154,18 @@ def mrtrix(folder, algorithm, rk4, step, length, repeat, timed_run, threads=2, t
     def points(out):
         return sum(len(l) for l in nib.streamlines.load(os.path.join(folder, out)).streamlines)
 
-    full, full_cpu = median(run(2 * length, "all.tck") for _ in range(repeat))
+    run(seed_options(folder, range(count)), "all.tck")
     lines = list(nib.streamlines.load(os.path.join(folder, "all.tck")).streamlines)
     seeds = read_output_seeds(os.path.join(folder, "all.tck.seeds"))
     seeds = [seeds.get(i) for i in range(len(lines))]
     if not timed:
         return lines, seeds, float("nan"), float("nan"), 0
-    base, base_cpu = median(run(step, "base.tck") for _ in range(repeat))
-    return (lines, seeds, max(full - base, 1e-9), max(full_cpu - base_cpu, 1e-9),
-            sum(len(l) for l in lines) - points("base.tck"))
+    annulus = ["-seed_grid_per_voxel", "annulus.nii", "1"]
+    full, full_cpu = median(run(annulus, "timed.tck") for _ in range(repeat))
+    one, one_cpu = median(run(seed_options(folder, [count // 2]), "one.tck")
+                          for _ in range(repeat))
+    return (lines, seeds, max(full - one, 1e-9), max(full_cpu - one_cpu, 1e-9),
+            points("timed.tck") - points("one.tck"))
 
 
 def dipy_eudx(field, seed_points, step, length, repeat):
