@@ -29,6 +29,7 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
+#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkImageAlgorithm.h>
 
@@ -38,6 +39,9 @@ public:
   static vtkDTINrrdReader* New();
   vtkTypeMacro(vtkDTINrrdReader, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
+  vtkDTIThreadedProcessRequestMacro();
 
   ///@{
   /// The .nrrd or .nhdr file to read.
