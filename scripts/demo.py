@@ -103,19 +103,35 @@ common = ", ".join("%s %d" % (names[v], np.sum(ends == v)) for v in np.argsort(-
 rows.append(("Fiber tracking, slice seeds", fibers.GetNumberOfPoints(), seconds,
              "%d fibers from %d seeds; ends: %s" % (fibers.GetNumberOfCells(),
              fibers.GetFieldData().GetArray("NumberOfSeeds").GetValue(0), common)))
-fiber_view = simple.CreateView("RenderView")
-fiber_view.ViewSize = [800, 800]
-fiber_view.UseColorPaletteForBackground = 0
-fiber_view.Background = [1, 1, 1]
-fiber_display = simple.Show(track, fiber_view)
-simple.ColorBy(fiber_display, ("POINTS", "FA"))
-simple.GetColorTransferFunction("FA").RescaleTransferFunction(0.2, 0.8)
-fiber_view.CameraPosition, fiber_view.CameraViewUp = [0, 0, 1], [0, 1, 0]
-simple.ResetCamera(fiber_view)
-path = os.path.join(args.output_dir, "fibers-slice-seeds.png")
-simple.SaveScreenshot(path, fiber_view, ImageResolution=[800, 800])
-pictures.append(path)
-simple.Delete(fiber_view)
+
+
+def save_lines(source, file_name, camera_position, focal_point=(0, 0, 0), tangent=True,
+               line_width=2):
+    """A picture of `source` as Illuminated Shadowed Lines (lit by Eqs. 2-4, id shadow map),
+    coloured by the local tangent (paper Fig. 2) or solid; returns its path."""
+    view = simple.CreateView("RenderView")
+    view.ViewSize = [1000, 800]
+    view.OrientationAxesVisibility = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [0.08, 0.08, 0.1]
+    display = simple.Show(source, view)
+    display.SetRepresentationType("Illuminated Shadowed Lines")
+    display.ColorArrayName = ["POINTS", ""]
+    display.LineWidth, display.Ambient, display.Diffuse = line_width, 0.15, 0.75
+    display.Specular, display.SpecularPower = 0.4, 20
+    display.TangentColoring, display.EnableShadows = 1 if tangent else 0, 1
+    display.ShadowMapSize, display.ShadowStrength = 4096, 0.7
+    view.CameraPosition, view.CameraFocalPoint = list(camera_position), list(focal_point)
+    view.CameraViewUp = [0, 1, 0]
+    simple.ResetCamera(view)  # keep the direction, frame the data
+    path = os.path.join(args.output_dir, file_name)
+    simple.SaveScreenshot(path, view, ImageResolution=[1000, 800])
+    simple.Delete(view)
+    return path
+
+
+# The paper's Fig. 5: short fibers from every voxel of one slice, lit and shadowed.
+pictures.append(save_lines(track, "fibers-slice-seeds.png", (60, -90, 160)))
 
 # 3. Illuminated Shadowed Lines (paper section 4): a bundle of helices, lit by Eqs. 2-4 and
 # shadowed by the id shadow map, coloured by the local tangent (Fig. 2).
@@ -172,6 +188,21 @@ import demo_nrrd  # noqa: E402  (scripts/demo_nrrd.py)
 nrrd_rows, nrrd_pictures = demo_nrrd.helix_stage(simple, args.output_dir)
 rows += nrrd_rows
 pictures += nrrd_pictures
+
+# 6. The whole chain on the default data (the paper's Fig. 6): phantom, tracking from a few
+# seeds, spiral curls showing e2, e3 and the eigenvalues, Illuminated Shadowed Lines.
+chain_phantom = simple.DTIPhantom(Pattern="Fig. 4(a): Linear to Planar", Dimensions=[48, 32, 8],
+                                  MinimumLinearity=0.1)
+seeds = simple.Line(Point1=[-46, -30, 0], Point2=[-46, 30, 0], Resolution=11)
+chain_fibers = simple.DTIFiberTracking(Input=chain_phantom, SeedSource=seeds,
+                                       TrackingDirection="Forward", StoppingThreshold=0.05)
+curls = simple.DTISpiralCurl(Input=chain_fibers, Amplitude=3.0, Frequency=1.2)
+start = time.perf_counter()
+curl_data = servermanager.Fetch(curls)
+rows.append(("Phantom > tracking > curls", curl_data.GetNumberOfPoints(),
+             time.perf_counter() - start, "%d fibers curled, %d curl vertices"
+             % (curl_data.GetNumberOfCells(), curl_data.GetNumberOfPoints())))
+pictures.append(save_lines(curls, "pipeline-curls.png", (30, -70, 150), line_width=3))
 
 print()
 print("DTIFibers demo (%s)" % time.strftime("%Y-%m-%d %H:%M"))
