@@ -9,8 +9,9 @@ How each peer gets the SAME seeds (1000 arbitrary world points):
 - MRtrix3 3.0.3 has no seed list. Each seed is a mask image with one voxel set, whose centre is
   the seed, given as `-seed_grid_per_voxel seedN.nii 1`: a 1x1x1 grid per voxel puts the seed
   exactly at that centre (to float32: NIfTI stores the affine in single precision, ~1e-6 mm),
-  deterministic, once per seed (1000 options on one command line). `-output_seeds` says which seed each streamline came from
-  (the order of the output is not the seed order with 2 threads).
+  deterministic, once per seed (1000 options on one command line). `-output_seeds` says which
+  seed each streamline came from (the output is not in seed order with 2 threads). Timing
+  uses another seed set (see mrtrix()).
 - DIPY: the world points with the field's affine (LocalTracking maps them to voxel
   coordinates, voxel centres at integers, and its output back to world).
 """
