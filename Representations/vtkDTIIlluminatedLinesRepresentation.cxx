@@ -3,12 +3,15 @@
 #include "vtkDTIIlluminatedLinesMapper.h"
 #include "vtkDTILineAttributes.h"
 
+#include <vtkBoundingBox.h>
+#include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataSet.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkMath.h>
 #include <vtkMergeBlocks.h>
+#include <vtkMultiBlockDataSet.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPVLODActor.h>
@@ -17,6 +20,8 @@
 #include <vtkRenderer.h>
 #include <vtkScalarsToColors.h>
 #include <vtkTransform.h>
+
+#include <vector>
 
 vtkStandardNewMacro(vtkDTIIlluminatedLinesRepresentation);
 
@@ -37,6 +42,7 @@ vtkDTIIlluminatedLinesRepresentation::vtkDTIIlluminatedLinesRepresentation()
   this->Actor->SetEnableLOD(0);
   this->Actor->SetVisibility(0); // until data is delivered
   vtkMath::UninitializeBounds(this->DataBounds);
+  this->Cache = vtkSmartPointer<vtkMultiBlockDataSet>::New();
   this->UpdateLineAttributeSwitches();
 }
 
@@ -53,30 +59,84 @@ int vtkDTIIlluminatedLinesRepresentation::FillInputPortInformation(int, vtkInfor
 int vtkDTIIlluminatedLinesRepresentation::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  // The piece handed to the view for delivery is always a flat vtkMultiBlockDataSet of the
+  // input's leaves, on every process, with or without input. In a client/server session the
+  // client has no input, yet it must run the same delivery steps as the server with the same
+  // data type: vtkPVDataDeliveryManager skips a representation whose local piece is null, and
+  // the mover's output type comes from the local piece. A null piece, or a polydata on one
+  // side and an unstructured grid on the other, desynchronises the socket ("Wrong tag").
   vtkMath::UninitializeBounds(this->DataBounds);
-  this->Cache = nullptr;
+  vtkNew<vtkMultiBlockDataSet> cache;
+  vtkBoundingBox bounds;
+  auto addLeaf = [&](vtkDataSet* leaf) {
+    if (!leaf)
+    {
+      return;
+    }
+    vtkSmartPointer<vtkDataSet> copy = vtk::TakeSmartPointer(leaf->NewInstance());
+    copy->ShallowCopy(leaf);
+    cache->SetBlock(cache->GetNumberOfBlocks(), copy);
+    if (copy->GetNumberOfPoints() > 0)
+    {
+      bounds.AddBounds(copy->GetBounds());
+    }
+  };
   if (inputVector[0]->GetNumberOfInformationObjects() == 1)
   {
     vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
-    if (auto* dataSet = vtkDataSet::SafeDownCast(input))
+    if (auto* composite = vtkCompositeDataSet::SafeDownCast(input))
     {
-      this->Cache.TakeReference(dataSet->NewInstance());
-      this->Cache->ShallowCopy(dataSet);
+      vtkSmartPointer<vtkCompositeDataIterator> leaves =
+        vtk::TakeSmartPointer(composite->NewIterator());
+      for (leaves->InitTraversal(); !leaves->IsDoneWithTraversal(); leaves->GoToNextItem())
+      {
+        addLeaf(vtkDataSet::SafeDownCast(leaves->GetCurrentDataObject()));
+      }
     }
-    else if (vtkCompositeDataSet::SafeDownCast(input))
+    else
     {
-      this->MergeBlocks->SetInputDataObject(input);
-      this->MergeBlocks->Update();
-      vtkDataObject* merged = this->MergeBlocks->GetOutputDataObject(0);
-      this->Cache.TakeReference(merged->NewInstance());
-      this->Cache->ShallowCopy(merged);
-    }
-    if (auto* cached = vtkDataSet::SafeDownCast(this->Cache))
-    {
-      cached->GetBounds(this->DataBounds);
+      addLeaf(vtkDataSet::SafeDownCast(input));
     }
   }
+  if (bounds.IsValid())
+  {
+    bounds.GetBounds(this->DataBounds);
+  }
+  this->Cache = cache;
   return this->Superclass::RequestData(request, inputVector, outputVector);
+}
+
+vtkDataSet* vtkDTIIlluminatedLinesRepresentation::LinesToDraw(vtkDataObject* delivered)
+{
+  // Delivered: the flat multiblock built in RequestData (after collection from the data
+  // server's ranks it may hold several leaves). One leaf is drawn as it is; several are merged
+  // (vtkOriginalPointIds/CellIds then count in the merged set, as for any composite input).
+  auto* blocks = vtkCompositeDataSet::SafeDownCast(delivered);
+  if (!blocks)
+  {
+    return vtkDataSet::SafeDownCast(delivered);
+  }
+  std::vector<vtkDataSet*> leaves;
+  vtkSmartPointer<vtkCompositeDataIterator> it = vtk::TakeSmartPointer(blocks->NewIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    auto* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+    if (leaf && leaf->GetNumberOfCells() > 0)
+    {
+      leaves.push_back(leaf);
+    }
+  }
+  if (leaves.empty())
+  {
+    return nullptr;
+  }
+  if (leaves.size() == 1)
+  {
+    return leaves[0];
+  }
+  this->MergeBlocks->SetInputDataObject(delivered);
+  this->MergeBlocks->Update();
+  return vtkDataSet::SafeDownCast(this->MergeBlocks->GetOutputDataObject(0));
 }
 
 int vtkDTIIlluminatedLinesRepresentation::ProcessViewRequest(
@@ -100,11 +160,24 @@ int vtkDTIIlluminatedLinesRepresentation::ProcessViewRequest(
   else if (request_type == vtkPVView::REQUEST_RENDER())
   {
     vtkDataObject* delivered = vtkPVView::GetDeliveredPiece(inInfo, this);
-    if (delivered != this->LineAttributes->GetInputDataObject(0, 0))
+    // Resolve (and merge) only when a new piece arrived, not at every frame.
+    if (delivered != this->LastDelivered ||
+      (delivered && delivered->GetMTime() != this->LastDeliveredMTime))
     {
-      this->LineAttributes->SetInputDataObject(delivered);
+      this->LastDelivered = delivered;
+      this->LastDeliveredMTime = delivered ? delivered->GetMTime() : 0;
+      vtkDataSet* lines = this->LinesToDraw(delivered);
+      if (lines != this->LineAttributes->GetInputDataObject(0, 0))
+      {
+        this->LineAttributes->SetInputDataObject(lines);
+      }
+      else if (lines)
+      {
+        this->LineAttributes->Modified();
+      }
     }
-    this->Actor->SetVisibility(this->GetVisibility() && delivered != nullptr);
+    this->Actor->SetVisibility(
+      this->GetVisibility() && this->LineAttributes->GetInputDataObject(0, 0) != nullptr);
   }
   return 1;
 }

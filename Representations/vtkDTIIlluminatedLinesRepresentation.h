@@ -21,9 +21,11 @@
 
 #include <vtkPVDataRepresentation.h>
 #include <vtkSmartPointer.h>
+#include <vtkWeakPointer.h> // for LastDelivered
 
 class vtkDTIIlluminatedLinesMapper;
 class vtkDTILineAttributes;
+class vtkDataSet;
 class vtkMergeBlocks;
 class vtkPVLODActor;
 class vtkProperty;
@@ -105,7 +107,14 @@ protected:
   /// Tangents and ids are computed only for the features that use them.
   void UpdateLineAttributeSwitches();
 
+  /// Resolves the delivered piece to the dataset whose lines are drawn (nullptr: none).
+  vtkDataSet* LinesToDraw(vtkDataObject* delivered);
+
+  /// The piece handed to the view: a flat vtkMultiBlockDataSet of the input's leaves, never
+  /// null and of the same type on every process (client/server delivery needs both).
   vtkSmartPointer<vtkDataObject> Cache;
+  vtkWeakPointer<vtkDataObject> LastDelivered;
+  vtkMTimeType LastDeliveredMTime = 0;
   vtkSmartPointer<vtkMergeBlocks> MergeBlocks;
   vtkSmartPointer<vtkDTILineAttributes> LineAttributes;
   vtkSmartPointer<vtkDTIIlluminatedLinesMapper> Mapper;

@@ -1,0 +1,21 @@
+#!/bin/sh
+# Installs what is missing (the test dependencies plus the peers: MRtrix3, DIPY, Teem,
+# matplotlib), builds, and runs one of the benchmarks that the reports in docs/ come from:
+#   ./scripts/benchmark.sh eigen      -> docs/eigen-solver-accuracy.md (table printed)
+#   ./scripts/benchmark.sh tracking   -> docs/tracking-accuracy.md and .png (about 10 minutes)
+#   ./scripts/benchmark.sh curl       -> docs/spiral-curl.md speed table (printed)
+#   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
+# Extra arguments go to the benchmark. Run on an idle machine: timings are wall clock.
+. "$(dirname "$0")/common.sh"
+DTI_PACKAGES="$DTI_PACKAGES mrtrix3 python3-dipy python3-nibabel python3-matplotlib teem-apps"
+which=${1:-}
+[ $# -gt 0 ] && shift
+dti_install_dependencies
+dti_build
+case "$which" in
+  eigen) "$DTI_BUILD/bin/BenchEigenSolvers" "$@" ;;
+  tracking) /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/tracking_benchmark.py" --build "$DTI_BUILD" "$@" ;;
+  curl) "$DTI_BUILD/bin/BenchSpiralCurl" "$@" ;;
+  rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
+  *) echo "usage: $0 eigen|tracking|curl|rendering [arguments]" >&2; exit 2 ;;
+esac
