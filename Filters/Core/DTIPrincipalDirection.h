@@ -119,7 +119,6 @@ inline void ComputePrincipalDirection(const double t[6], PrincipalDirection& out
   // acos / cos in the hot path.
   const double i1 = xx + yy + zz;
   const double i2 = xx * yy + yy * zz + xx * zz - off;
-  const double i3 = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
   const double spread = std::sqrt(p2);
   double l1 = q + 2.0 * spread;
   // Stop once a correction is below 1e-9 spread: Newton converges quadratically, so the error
