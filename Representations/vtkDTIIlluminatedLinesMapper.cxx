@@ -317,9 +317,20 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
       2.0 * depth * std::tan(0.5 * vtkMath::RadiansFromDegrees(camera->GetViewAngle())) / height;
   }
   const double worldPerTexel = 2.0 * radius / size;
-  const double maxWidth = std::max(1.0f, renWin->GetMaximumHardwareLineWidth());
+  if (this->MaximumShadowLineWidth <= 0.0f)
+  {
+    this->MaximumShadowLineWidth = vtkDTILineShadowMap::MaximumLineWidth(renWin);
+  }
+  const double maxWidth = this->MaximumShadowLineWidth;
   double width = this->ShadowLineWidthFactor * actor->GetProperty()->GetLineWidth() *
     worldPerPixel / worldPerTexel;
+  if (width > maxWidth && !this->WarnedLineWidth)
+  {
+    vtkWarningMacro(<< "Shadows are thinner than asked for: the shadow map needs lines " << width
+                    << " texels wide, this GL draws at most " << maxWidth
+                    << " (a smaller ShadowMapSize gives thicker shadows).");
+    this->WarnedLineWidth = true;
+  }
   width = std::min(maxWidth, std::max(1.0, width));
   // Quantized, so that a camera move that keeps the distance (orbiting) keeps the map.
   width = std::round(width * 8.0) / 8.0;
@@ -610,6 +621,7 @@ void vtkDTIIlluminatedLinesMapper::ReleaseGraphicsResources(vtkWindow* win)
   this->ShadowMap->ReleaseGraphicsResources(win);
   this->ShadowMapValid = false;
   this->ShadowsUnavailable = false;
+  this->MaximumShadowLineWidth = 0.0f; // a new context may draw other widths
   this->Superclass::ReleaseGraphicsResources(win);
 }
 

@@ -16,6 +16,7 @@
 #include <vtkTextureObject.h>
 #include <vtk_glew.h>
 
+#include <algorithm>
 #include <cmath>
 
 vtkStandardNewMacro(vtkDTILineShadowMap);
@@ -51,6 +52,18 @@ bool vtkDTILineShadowMap::IsSupported(vtkOpenGLRenderWindow* renWin, int size, s
     return false;
   }
   return true;
+}
+
+float vtkDTILineShadowMap::MaximumLineWidth(vtkOpenGLRenderWindow* renWin)
+{
+  if (!renWin)
+  {
+    return 1.0f;
+  }
+  renWin->MakeCurrent();
+  GLfloat range[2] = { 1.0f, 1.0f };
+  glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, range);
+  return std::isfinite(range[1]) ? std::max(1.0f, range[1]) : 1.0f;
 }
 
 void vtkDTILineShadowMap::WorldToLight(

@@ -40,6 +40,14 @@ public:
   static bool IsSupported(vtkOpenGLRenderWindow* renWin, int size, std::string& why);
 
   /**
+   * The widest line this context draws, asked of the GL itself (GL_ALIASED_LINE_WIDTH_RANGE).
+   * Not vtkOpenGLRenderWindow::GetMaximumHardwareLineWidth(): pvserver's and pvbatch's
+   * vtkOffscreenOpenGLRenderWindow reports 1 there on a context that draws 255 (llvmpipe),
+   * which made shadows one texel thin when the server rendered.
+   */
+  static float MaximumLineWidth(vtkOpenGLRenderWindow* renWin);
+
+  /**
    * World -> light clip coordinates (row-major, column vectors) for a light in the direction
    * `towardLight` (unit) and data inside the sphere (`center`, `radius`): x, y across the
    * light beam, z along it (-1 nearest the light), all in [-1, 1] inside the sphere.

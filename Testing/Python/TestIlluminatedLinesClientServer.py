@@ -11,6 +11,9 @@ rendering (remote rendering), shadows on and off. It checks:
 Before the fix the client aborted at the first render ("Wrong tag but don't know how to handle
 it"): the client's representation handed a null piece to the delivery, the server a polydata.
 The server is always killed: in `finally`, and by the kernel if this process dies first.
+Environment: DTIFIBERS_PVSERVER (the pvserver to run), DTIFIBERS_PVSERVER_OPTIONS (extra
+options for it). On a failure the server's output is printed: "bad X server connection" there
+means the server could not open the (Xvfb) display, not a fault of the representation.
 """
 import ctypes
 import os
@@ -29,6 +32,7 @@ import linetest
 from paraview import simple
 
 STARTUP_TIMEOUT_S = 30
+SERVER_OPTIONS = os.environ.get("DTIFIBERS_PVSERVER_OPTIONS", "").split()
 
 
 def free_port():
@@ -51,7 +55,7 @@ class Server:
         for _ in range(3):  # the free port can be taken between the probe and the bind
             self.port = free_port()
             self.process = subprocess.Popen(
-                [executable, "--server-port=%d" % self.port, "--timeout=2"],
+                [executable, "--server-port=%d" % self.port, "--timeout=2"] + SERVER_OPTIONS,
                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                 preexec_fn=_die_with_parent)
             ready = threading.Event()
@@ -122,39 +126,57 @@ def run(server):
             d.EnableShadows = 0
             unshadowed = linetest.capture(v, "ClientServer_%s_%s" % (name, mode))
             d.EnableShadows = 1
-            images[name, mode] = shadowed
+            darker = np.mean(shadowed.max(axis=2) < unshadowed.max(axis=2) - 0.1)
+            images[name, mode] = (unshadowed, shadowed, darker)
             dtitest.check(lit_pixels(unshadowed) > 1500, "%s, %s renders: %d lit pixels"
                           % (name, mode, lit_pixels(unshadowed)))
-            darker = np.mean(shadowed.max(axis=2) < unshadowed.max(axis=2) - 0.1)
-            dtitest.check(darker > 0.002, "%s, %s: shadows darken %.2f%% of the image"
+            dtitest.check(darker > 0.01, "%s, %s: shadows darken %.2f%% of the image"
                           % (name, mode, 100 * darker))
             if mode == "server":
                 d.UpdatePropertyInformation()
                 count = d.GetPropertyValue("ShadowMapRenderCount")
                 dtitest.check(count > 0, "%s: the server drew %d shadow maps" % (name, count))
-        difference = np.abs(images[name, "client"] - images[name, "server"]).max(axis=2)
-        dtitest.check(np.mean(difference > 0.1) < 0.01,
-                      "%s: client-rendered and server-rendered images agree (%.2f%% differ)"
-                      % (name, 100 * np.mean(difference > 0.1)))
+        # The lines themselves differ by a few edge pixels (VTK draws wide lines with a
+        # geometry shader in pvserver's offscreen window, as GL lines on the client); the
+        # shadows must be the same: the server once drew them 1 texel thin (a quarter of these).
+        (plain_c, shadow_c, darker_c), (plain_s, shadow_s, darker_s) = (
+            images[name, "client"], images[name, "server"])
+        for what, a, b, limit in (("unshadowed", plain_c, plain_s, 0.01),
+                                  ("shadowed", shadow_c, shadow_s, 0.02)):
+            off = np.mean(np.abs(a - b).max(axis=2) > 0.25)
+            dtitest.check(off < limit, "%s, %s: client and server images agree (%.2f%% of the "
+                          "pixels differ, limit %.0f%%)" % (name, what, 100 * off, 100 * limit))
+        dtitest.check(abs(darker_s - darker_c) <= 0.2 * darker_c,
+                      "%s: shadows as large when the server renders (%.2f%%) as when the client "
+                      "does (%.2f%%)" % (name, 100 * darker_s, 100 * darker_c))
         simple.Hide(source, v)
     dtitest.check(server.process.poll() is None, "pvserver is still running")
     for view in list(simple.GetViews()):
         simple.Delete(view)
-    simple.Disconnect()
 
 
 def main():
+    if hasattr(sys.stdout, "reconfigure"):
+        sys.stdout.reconfigure(line_buffering=True)  # keeps what passed if the client aborts
     dtitest.load_plugin()  # checks the plugin path; the builtin session is replaced below
     server = Server(pvserver_executable())
     started = time.time()
     try:
         with dtitest.CapturedErrors() as errors:
             run(server)
-        dtitest.check(not errors.text.strip(), "no error or warning on the client" + (
-            "" if not errors.text.strip() else ":\n" + errors.text))
+            simple.Disconnect()
+        time.sleep(1)  # lets the server print what the last messages caused
+        log = server.output()  # before our own SIGTERM, which the server logs as FATL
+        # pvpython's print() goes through the output window too: keep only VTK's messages.
+        bad = [line for line in errors.text.splitlines()
+               if "ERROR" in line or "Warning" in line or "Wrong tag" in line]
+        dtitest.check(not bad, "no error or warning on the client" + (
+            "" if not bad else ":\n" + "\n".join(bad)))
+    except BaseException:
+        print("pvserver's output:\n" + server.output())  # why the server went away, if it did
+        raise
     finally:
         server.stop()
-    log = server.output()
     bad = [line for line in log.splitlines()
            if "ERR|" in line or "Wrong tag" in line or "Warning" in line or "FATL" in line]
     dtitest.check(not bad, "no error or warning on the server" + (
