@@ -21,6 +21,7 @@
 //   two scaling, no re-orthonormalization, no sign convention), to show what the wrapper adds.
 #include "DTIEigenSystem.h"
 #include "DTIMeasures.h"
+#include "RandomRotation.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -53,32 +54,7 @@ struct Truth
   double scale = 1.0;
 };
 
-Matrix3L RandomRotation(std::mt19937_64& rng)
-{
-  std::normal_distribution<double> n(0.0, 1.0);
-  LD q[4];
-  LD norm = 0;
-  do
-  {
-    norm = 0;
-    for (LD& c : q)
-    {
-      c = n(rng);
-      norm += c * c;
-    }
-  } while (norm < 1e-6L);
-  norm = std::sqrt(norm);
-  for (LD& c : q)
-  {
-    c /= norm;
-  }
-  const LD w = q[0], x = q[1], y = q[2], z = q[3];
-  Matrix3L r;
-  r << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), //
-    2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),    //
-    2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
-  return r;
-}
+using dtitest::RandomRotation;
 
 dti::Tensor Build(const Truth& t)
 {

@@ -8,6 +8,7 @@
 // the bounds leave a margin of a few times those.
 #include "DTIEigenSystem.h"
 #include "DTIMeasures.h"
+#include "RandomRotation.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -39,32 +40,7 @@ const char* Name(EigenSolver s)
   return s == EigenSolver::Iterative ? "Iterative" : "ClosedForm";
 }
 
-Matrix3L RandomRotation(std::mt19937_64& rng)
-{
-  std::normal_distribution<double> n(0.0, 1.0);
-  LD q[4];
-  LD norm = 0;
-  do
-  {
-    norm = 0;
-    for (LD& c : q)
-    {
-      c = n(rng);
-      norm += c * c;
-    }
-  } while (norm < 1e-6L);
-  norm = std::sqrt(norm);
-  for (LD& c : q)
-  {
-    c /= norm;
-  }
-  const LD w = q[0], x = q[1], y = q[2], z = q[3];
-  Matrix3L r;
-  r << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), //
-    2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),    //
-    2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
-  return r;
-}
+using dtitest::RandomRotation;
 
 // D = R diag(l) R^T in long double, rounded to double (exactly symmetric).
 Tensor Build(const Matrix3L& r, const Eigen::Matrix<LD, 3, 1>& l)
