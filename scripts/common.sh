@@ -49,7 +49,9 @@ dti_with_display() {
   if [ -n "${DISPLAY:-}" ]; then
     "$@"
   else
-    xvfb-run -a -s "-screen 0 1280x1024x24" "$@"
+    # -n: start the search for a free display at a number drawn from our pid, so that two runs
+    # starting together (xvfb-run's default is 99 for everyone) do not race for the same one.
+    xvfb-run -a -n $(( $$ % 800 + 100 )) -s "-screen 0 1280x1024x24" "$@"
   fi
 }
 
