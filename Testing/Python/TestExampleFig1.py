@@ -18,7 +18,8 @@ script = os.path.join(root, "scripts", "examples", "fig1_lighting_and_shadows.py
 # Run the example as a user would, in this pvpython process (a failure raises and fails here).
 sys.argv = [script, "--plugin", dtitest.args().plugin, "--output-dir", out]
 runpy.run_path(script, run_name="__main__")
-check(all(os.path.exists(os.path.join(out, n)) for n in os.listdir(out)), "the example script ran")
+NAMES = ("fig1a-no-lighting.png", "fig1b-lighting.png", "fig1c-lighting-shadows.png")
+check(all(os.path.isfile(os.path.join(out, n)) for n in NAMES), "the example wrote its 3 pictures")
 
 
 def luminance(name):
@@ -30,8 +31,7 @@ def luminance(name):
     return rgb @ [0.299, 0.587, 0.114]
 
 
-flat, lit, shadowed = (luminance(n) for n in ("fig1a-no-lighting.png", "fig1b-lighting.png",
-                                               "fig1c-lighting-shadows.png"))
+flat, lit, shadowed = (luminance(n) for n in NAMES)
 fibers = flat > 60  # background is 0.08 grey (~21); the unlit colour is bright
 check(fibers.mean() > 0.05, "fibers cover %.0f%% of the picture" % (100 * fibers.mean()))
 
