@@ -10,4 +10,6 @@ paraview_add_plugin(DTIFibers
   MODULES             DTIFibers::Filters DTIFibers::Representations
   MODULE_FILES        "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
                       "${CMAKE_CURRENT_SOURCE_DIR}/../Representations/vtk.module"
-  SERVER_MANAGER_XML  ${server_manager_xml})
+  SERVER_MANAGER_XML  ${server_manager_xml}
+  # Menu icons (SVG, drawn for this plugin; Qt's svg image plugin ships with ParaView).
+  UI_RESOURCES        "${CMAKE_CURRENT_SOURCE_DIR}/Icons/DTIFibers.qrc")

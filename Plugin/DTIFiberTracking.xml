@@ -358,7 +358,9 @@
         <Property name="ComputeNormalizedEigenvalues" />
       </PropertyGroup>
       <Hints>
-        <ShowInMenu category="DTI" />
+        <ShowInMenu category="DTI" icon=":/DTIFibers/Icons/DTIFiberTracking.svg" />
+        <!-- Keep the tensor volume (e.g. a colour-coded slice) visible under the fibers. -->
+        <Visibility replace_input="0" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

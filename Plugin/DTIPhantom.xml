@@ -124,7 +124,7 @@
         <Property name="NoiseSeed" />
       </PropertyGroup>
       <Hints>
-        <ShowInMenu category="DTI" />
+        <ShowInMenu category="DTI" icon=":/DTIFibers/Icons/DTIPhantom.svg" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

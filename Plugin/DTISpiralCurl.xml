@@ -147,7 +147,7 @@
         <Property name="CacheAnalysis" />
       </PropertyGroup>
       <Hints>
-        <ShowInMenu category="DTI" />
+        <ShowInMenu category="DTI" icon=":/DTIFibers/Icons/DTISpiralCurl.svg" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -125,7 +125,7 @@
         <Property name="ComputeTensorStatus" />
       </PropertyGroup>
       <Hints>
-        <ShowInMenu category="DTI" />
+        <ShowInMenu category="DTI" icon=":/DTIFibers/Icons/DTITensorMeasures.svg" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

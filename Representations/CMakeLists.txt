@@ -16,6 +16,7 @@ set(shader_files
   shaders/dtiLineLightingFS.glsl
   shaders/dtiShadowLookupFS.glsl
   shaders/dtiShadowMapVS.glsl
+  shaders/dtiShadowMapGS.glsl
   shaders/dtiShadowMapFS.glsl)
 set(shader_sources)
 set(shader_headers)

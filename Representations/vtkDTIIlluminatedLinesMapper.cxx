@@ -317,18 +317,14 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
       2.0 * depth * std::tan(0.5 * vtkMath::RadiansFromDegrees(camera->GetViewAngle())) / height;
   }
   const double worldPerTexel = 2.0 * radius / size;
-  if (this->MaximumShadowLineWidth <= 0.0f)
-  {
-    this->MaximumShadowLineWidth = vtkDTILineShadowMap::MaximumLineWidth(renWin);
-  }
-  const double maxWidth = this->MaximumShadowLineWidth;
+  const double maxWidth = vtkDTILineShadowMap::MaximumLineWidth;
   double width = this->ShadowLineWidthFactor * actor->GetProperty()->GetLineWidth() *
     worldPerPixel / worldPerTexel;
   if (width > maxWidth && !this->WarnedLineWidth)
   {
     vtkWarningMacro(<< "Shadows are thinner than asked for: the shadow map needs lines " << width
-                    << " texels wide, this GL draws at most " << maxWidth
-                    << " (a smaller ShadowMapSize gives thicker shadows).");
+                    << " texels wide, at most " << maxWidth
+                    << " are drawn (a smaller ShadowMapSize gives thicker shadows).");
     this->WarnedLineWidth = true;
   }
   width = std::min(maxWidth, std::max(1.0, width));
@@ -621,7 +617,6 @@ void vtkDTIIlluminatedLinesMapper::ReleaseGraphicsResources(vtkWindow* win)
   this->ShadowMap->ReleaseGraphicsResources(win);
   this->ShadowMapValid = false;
   this->ShadowsUnavailable = false;
-  this->MaximumShadowLineWidth = 0.0f; // a new context may draw other widths
   this->Superclass::ReleaseGraphicsResources(win);
 }
 

@@ -161,8 +161,6 @@ private:
   vtkMTimeType MapBuffersTime = 0;
   int ShadowMapRenderCount = 0;
   int WarnedSize = 0;
-  /// The GL's widest line (asked once per context; 0: not yet) and whether the clamp to it
-  /// was reported.
-  float MaximumShadowLineWidth = 0.0f;
+  /// Whether the clamp to vtkDTILineShadowMap::MaximumLineWidth was reported.
   bool WarnedLineWidth = false;
 };

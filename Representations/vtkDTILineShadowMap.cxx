@@ -1,6 +1,7 @@
 #include "vtkDTILineShadowMap.h"
 
 #include "dtiShadowMapFS.h"
+#include "dtiShadowMapGS.h"
 #include "dtiShadowMapVS.h"
 
 #include <vtkMatrix4x4.h>
@@ -52,18 +53,6 @@ bool vtkDTILineShadowMap::IsSupported(vtkOpenGLRenderWindow* renWin, int size, s
     return false;
   }
   return true;
-}
-
-float vtkDTILineShadowMap::MaximumLineWidth(vtkOpenGLRenderWindow* renWin)
-{
-  if (!renWin)
-  {
-    return 1.0f;
-  }
-  renWin->MakeCurrent();
-  GLfloat range[2] = { 1.0f, 1.0f };
-  glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, range);
-  return std::isfinite(range[1]) ? std::max(1.0f, range[1]) : 1.0f;
 }
 
 void vtkDTILineShadowMap::WorldToLight(
@@ -188,17 +177,39 @@ bool vtkDTILineShadowMap::Render(vtkOpenGLRenderWindow* renWin,
   glClearBufferuiv(GL_COLOR, 0, noLine);
   glClearBufferfv(GL_DEPTH, 0, &farthest);
 
-  this->Program =
-    renWin->GetShaderCache()->ReadyShaderProgram(dtiShadowMapVS, dtiShadowMapFS, "");
+  // Lines one texel wide come from the rasterizer; wider ones from the geometry stage (the
+  // GUI's core profile context refuses glLineWidth > 1), compiled in only then.
+  const bool wide = lineWidth > 1.0f;
+  if (wide)
+  {
+    // The define goes after the first line, which the shader cache turns into #version.
+    static const std::string wideVS = []() {
+      std::string vs = dtiShadowMapVS;
+      vs.insert(vs.find('\n') + 1, "#define DTI_WIDE_LINES\n");
+      return vs;
+    }();
+    this->Program =
+      renWin->GetShaderCache()->ReadyShaderProgram(wideVS.c_str(), dtiShadowMapFS, dtiShadowMapGS);
+  }
+  else
+  {
+    this->Program =
+      renWin->GetShaderCache()->ReadyShaderProgram(dtiShadowMapVS, dtiShadowMapFS, "");
+  }
   bool ok = this->Program != nullptr;
   if (ok)
   {
     this->Program->SetUniformMatrix4x4("dtiMCLightMatrix", const_cast<float*>(modelToLight));
+    if (wide)
+    {
+      // One texel is 2 / size in the map's normalized device coordinates.
+      this->Program->SetUniformf("dtiHalfWidthNDC", lineWidth / static_cast<float>(size));
+    }
     // The VBOs may have been rebuilt since the last map: bind them afresh.
     this->VAO->ReleaseGraphicsResources();
     this->VAO->Bind();
     vbos->AddAllAttributesToVAO(this->Program, this->VAO);
-    state->vtkglLineWidth(lineWidth);
+    state->vtkglLineWidth(1.0f);
     ibo->Bind();
     glDrawRangeElements(GL_LINES, 0, static_cast<GLuint>(numberOfVertices - 1),
       static_cast<GLsizei>(ibo->IndexCount), GL_UNSIGNED_INT, nullptr);

@@ -40,12 +40,12 @@ public:
   static bool IsSupported(vtkOpenGLRenderWindow* renWin, int size, std::string& why);
 
   /**
-   * The widest line this context draws, asked of the GL itself (GL_ALIASED_LINE_WIDTH_RANGE).
-   * Not vtkOpenGLRenderWindow::GetMaximumHardwareLineWidth(): pvserver's and pvbatch's
-   * vtkOffscreenOpenGLRenderWindow reports 1 there on a context that draws 255 (llvmpipe),
-   * which made shadows one texel thin when the server rendered.
+   * The widest shadow line, in texels. Lines wider than one texel are quads from a geometry
+   * stage, so the GL's line width limit does not apply (ParaView's GUI context allows only 1);
+   * this bound keeps a huge ShadowLineWidthFactor from turning every segment into a
+   * map-filling quad.
    */
-  static float MaximumLineWidth(vtkOpenGLRenderWindow* renWin);
+  static constexpr float MaximumLineWidth = 256.0f;
 
   /**
    * World -> light clip coordinates (row-major, column vectors) for a light in the direction

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Generates docs/property-reference.md from the server-manager XML in Plugin/, and checks that
-every proxy and every user-visible property is documented.
+every proxy and every user-visible property is documented, and that every proxy in a menu has
+an icon that Plugin/Icons/DTIFibers.qrc compiles in.
 
     scripts/property_reference.py            # rewrite docs/property-reference.md
     scripts/property_reference.py --check    # exit 1 if a doc is missing or the file is stale
@@ -50,8 +51,22 @@ def is_internal(prop):
     return prop.get("panel_visibility") == "never" or prop.get("is_internal") == "1"
 
 
+def icon_resources():
+    """Resource paths (":/prefix/file") that the plugin's .qrc compiles in, for files that exist
+    and parse as XML (SVG)."""
+    qrc = os.path.join(ROOT, "Plugin", "Icons", "DTIFibers.qrc")
+    resources = set()
+    for res in ET.parse(qrc).getroot().iter("qresource"):
+        for f in res.iter("file"):
+            path = os.path.join(os.path.dirname(qrc), f.text.strip())
+            if os.path.exists(path) and ET.parse(path).getroot().tag.endswith("svg"):
+                resources.add(":%s/%s" % (res.get("prefix").rstrip("/"), f.text.strip()))
+    return resources
+
+
 def collect():
     proxies, missing = [], []
+    icons = icon_resources()
     for path in sorted(glob.glob(os.path.join(ROOT, "Plugin", "*.xml"))):
         tree = ET.parse(path)
         for group in tree.getroot().iter("ProxyGroup"):
@@ -62,6 +77,10 @@ def collect():
                 where = "%s (%s)" % (name, os.path.basename(path))
                 if not text_of(proxy) and proxy.tag != "Proxy":
                     missing.append("proxy " + where)
+                for menu in proxy.iter("ShowInMenu"):
+                    if menu.get("icon") not in icons:
+                        missing.append("menu icon of %s: %r is not an SVG in DTIFibers.qrc"
+                                       % (where, menu.get("icon")))
                 rows = []
                 for prop in proxy:
                     if prop.tag not in PROPERTY_TAGS or is_internal(prop):

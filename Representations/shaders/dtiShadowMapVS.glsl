@@ -7,8 +7,14 @@ in vec4 vertexMC;
 in vec3 dtiFiberIdsMC;
 uniform mat4 dtiMCLightMatrix;
 // Flat: a segment takes the ids of its provoking (last) vertex, i.e. segment id = index of
-// its end point, the same rule the main pass uses.
+// its end point, the same rule the main pass uses. With wide lines the geometry stage
+// (dtiShadowMapGS.glsl) passes them on.
+#ifdef DTI_WIDE_LINES
+flat out uvec2 dtiIdsVS;
+#define dtiIds dtiIdsVS
+#else
 flat out uvec2 dtiIds;
+#endif
 
 void main()
 {
