@@ -15,5 +15,8 @@ foreach (script IN LISTS gui_tests)
       --test-threshold=10
       --exit)
   # One paraview client at a time: they share the X server and the settings folder.
-  set_tests_properties("GUI.${name}" PROPERTIES TIMEOUT 600 RESOURCE_LOCK gui)
+  # A warning or error that the GUI would show in its Output Messages window fails the test:
+  # the playback and the image alone did not notice OpenGL errors on every frame.
+  set_tests_properties("GUI.${name}" PROPERTIES TIMEOUT 600 RESOURCE_LOCK gui
+    FAIL_REGULAR_EXPRESSION "WARN\\||ERR\\|")
 endforeach ()
