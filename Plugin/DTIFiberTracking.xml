@@ -278,42 +278,42 @@
         <Documentation>"FA": fractional anisotropy at each point.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeEigenvalues" command="SetComputeEigenvalues"
-        number_of_elements="1" default_values="0">
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>"Eigenvalues": l1 &gt;= l2 &gt;= l3 at each point.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeE1" label="Compute E1" command="SetComputeE1"
-        number_of_elements="1" default_values="0">
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>"E1": e1 at each point, sign-continuous along the fiber.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeE2" label="Compute E2" command="SetComputeE2"
-        number_of_elements="1" default_values="0">
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>"E2": e2, sign-continuous along the fiber.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeE3" label="Compute E3" command="SetComputeE3"
-        number_of_elements="1" default_values="0">
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>"E3": e1 x e2 (the frame is right-handed).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeCl" label="Compute Cl" command="SetComputeCl"
-        number_of_elements="1" default_values="0">
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>"Cl": linear anisotropy at each point.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeCp" label="Compute Cp" command="SetComputeCp"
-        number_of_elements="1" default_values="0">
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>"Cp": planar anisotropy at each point.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeCs" label="Compute Cs" command="SetComputeCs"
-        number_of_elements="1" default_values="0">
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>"Cs": spherical measure at each point.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeNormalizedEigenvalues"
-        command="SetComputeNormalizedEigenvalues" number_of_elements="1" default_values="0">
+        command="SetComputeNormalizedEigenvalues" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>"NormalizedEigenvalues": l_i / (l1 + l2 + l3) (paper Eq. (1)).</Documentation>
       </IntVectorProperty>

@@ -89,7 +89,7 @@
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="BackgroundDiffusivity" command="SetBackgroundDiffusivity"
-        number_of_elements="1" default_values="0.0007">
+        number_of_elements="1" default_values="0.0007" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="0.003" />
         <Documentation>Diffusivity of the isotropic background, in mm^2/s.</Documentation>
       </DoubleVectorProperty>
@@ -103,7 +103,7 @@
         </Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="NoiseSeed" command="SetNoiseSeed" number_of_elements="1"
-        default_values="0">
+        default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" />
         <Documentation>
           Seed of the noise. The noise of a voxel depends only on the seed and the voxel, so

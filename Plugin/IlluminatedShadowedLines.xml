@@ -243,7 +243,7 @@
         </Hints>
       </IntVectorProperty>
       <DoubleVectorProperty name="ShadowLineWidthFactor" command="SetShadowLineWidthFactor"
-        number_of_elements="1" default_values="1">
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.1" max="16" />
         <Documentation>
           The paper's r, relative: at 1 the lines are drawn into the shadow map just wide

@@ -90,6 +90,8 @@ def collect():
                         missing.append("property %s.%s" % (where, prop.get("name")))
                     label = prop.get("label") or re.sub(r"([a-z0-9])([A-Z])", r"\1 \2",
                                                         prop.get("name"))
+                    if prop.get("panel_visibility") == "advanced":
+                        label += " *(advanced: gear button)*"
                     rows.append((prop.get("name"), label,
                                  prop.get("default_values") or "", domain_of(prop), doc))
                 proxies.append((group.get("name"), name, proxy.get("label") or name,
