@@ -42,7 +42,7 @@ for name, options in (("phantom.vtk", {}), ("phantom.vti", {"DataMode": "Binary"
     check(fibers.GetNumberOfCells() == direct.GetNumberOfCells() and points.shape == reference.shape,
           "%s: the same %d fibers and %d points" % (name, fibers.GetNumberOfCells(), len(points)))
     err = np.abs(points - reference).max()
-    # The legacy writer prints floats with limited digits: equal to round-off of the text.
+    # Both files hold the doubles in binary: equal up to nothing (1e-4 would allow ASCII files).
     check(err < 1e-4, "%s: fiber points agree with the phantom's to %.1e mm" % (name, err))
 
 # 6 components (xx, yy, zz, xy, yz, xz: VTK's symmetric order) in a .vti, built with numpy.
