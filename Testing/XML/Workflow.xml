@@ -3,8 +3,8 @@
      panel's defaults unless named: DTI Phantom (Brain-like) -> DTI Tensor Measures (+ direction
      colour) shown as a Slice coloured by the direction-encoded colour map (Map Scalars off) ->
      DTI Fiber Tracking seeded on the middle z slice (tensors kept on the fibers) -> DTI Spiral
-     Curl -> Illuminated Shadowed Lines with tangent colouring and shadows toggled off and on again. The tracking
-     filter keeps the slice visible (replace_input="0"), the curl filter hides the fibers (the
+     Curl (Amplitude 1.5 mm, Frequency 2 rad/mm typed in) -> Illuminated Shadowed Lines with
+     tangent colouring and shadows toggled off and on again. The tracking filter keeps the slice visible (replace_input="0"), the curl filter hides the fibers (the
      default), so the picture is the slice and the lit, shadowed curls. -->
 <pqevents>
   <pqevent object="pqClientMainWindow/menubar" command="activate" arguments="menuTools" />
@@ -33,6 +33,8 @@
   <!-- screenshot: tracking | DTI Fiber Tracking seeded on the middle slice, its Seeding / Integration / Stopping / Output groups -->
   <pqevent object="pqClientMainWindow/menubar" command="activate" arguments="menuFilters" />
   <pqevent object="pqClientMainWindow/menubar/menuFilters/DTI" command="activate" arguments="DTISpiralCurl" />
+  <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/scrollArea/qt_scrollarea_viewport/scrollAreaWidgetContents/PropertiesFrame/ProxyPanel/Amplitude/DoubleRangeWidget/DoubleLineEdit" command="set_string" arguments="1.5" />
+  <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/scrollArea/qt_scrollarea_viewport/scrollAreaWidgetContents/PropertiesFrame/ProxyPanel/Frequency/DoubleRangeWidget/DoubleLineEdit" command="set_string" arguments="2" />
   <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/Accept" command="activate" arguments="" />
   <pqevent object="pqClientMainWindow/representationToolbar/displayRepresentation/comboBox" command="activated" arguments="Illuminated Shadowed Lines" />
   <pqevent object="pqClientMainWindow/variableToolbar/displayColor/Variables" command="activated" arguments="Solid Color" />
