@@ -4,8 +4,9 @@
      colour) shown as a Slice coloured by the direction-encoded colour map (Map Scalars off) ->
      DTI Fiber Tracking seeded on the middle z slice (tensors kept on the fibers) -> DTI Spiral
      Curl (Amplitude 1.5 mm, Frequency 2 rad/mm typed in) -> Illuminated Shadowed Lines with
-     tangent colouring and shadows toggled off and on again. The tracking filter keeps the slice visible (replace_input="0"), the curl filter hides the fibers (the
-     default), so the picture is the slice and the lit, shadowed curls. -->
+     tangent colouring and shadows toggled off and on again. The tracking filter keeps the
+     slice visible (replace_input="0"), the curl filter hides the fibers (the default), so the
+     picture is the slice and the lit, shadowed curls. -->
 <pqevents>
   <pqevent object="pqClientMainWindow/menubar" command="activate" arguments="menuTools" />
   <pqevent object="pqClientMainWindow/menubar/menuTools" command="activate" arguments="actionTesting_Window_Size" />
