@@ -402,6 +402,38 @@ void vtkDTIIlluminatedLinesMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor*
 }
 
 //------------------------------------------------------------------------------
+// ParaView resolves coincident topology with a constant depth offset for lines (a few units of
+// 1/65000 toward the camera, so lines win over the surfaces they lie on). VTK applies it in the
+// fragment shader (gl_FragDepth = gl_FragCoord.z + cOffset/65000), and a fragment shader that
+// writes gl_FragDepth turns off early depth testing: every hidden fragment of a dense bundle
+// then runs the whole line lighting and shadow lookup. Window depth is affine across a
+// primitive, so adding 2 * cOffset/65000 to the clip-space z of the vertices (times w) gives
+// the same depth at every fragment, without gl_FragDepth. Offsets with a slope factor (not used
+// for lines) stay with VTK. (VTK 9.2 sets its cOffset uniform only when cFactor is used too,
+// so the offset has its own uniform, set in SetCameraShaderParameters.)
+void vtkDTIIlluminatedLinesMapper::ReplaceShaderCoincidentOffset(
+  std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor)
+{
+  float factor = 0.0f;
+  float offset = 0.0f;
+  this->GetCoincidentParameters(ren, actor, factor, offset);
+  std::string vs = shaders[vtkShader::Vertex]->GetSource();
+  const std::string position = "gl_Position = MCDCMatrix * vertexMC;";
+  const std::string matrix = "uniform mat4 MCDCMatrix;";
+  if (factor != 0.0f || offset == 0.0f || vs.find(position) == std::string::npos ||
+    vs.find(matrix) == std::string::npos)
+  {
+    this->Superclass::ReplaceShaderCoincidentOffset(shaders, ren, actor);
+    return;
+  }
+  vtkShaderProgram::Substitute(vs, matrix,
+    matrix + "\nuniform float dtiCoincidentOffset; // in 1/65000 of window depth");
+  vtkShaderProgram::Substitute(vs, position,
+    position + "\n  gl_Position.z += 2.0 * dtiCoincidentOffset / 65000.0 * gl_Position.w;");
+  shaders[vtkShader::Vertex]->SetSource(vs);
+}
+
+//------------------------------------------------------------------------------
 // Shader assembly: only the code of the features in use.
 void vtkDTIIlluminatedLinesMapper::ReplaceShaderNormal(
   std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor)
@@ -549,6 +581,13 @@ void vtkDTIIlluminatedLinesMapper::SetCameraShaderParameters(
 {
   this->Superclass::SetCameraShaderParameters(cellBO, ren, actor);
   vtkShaderProgram* program = cellBO.Program;
+  if (program->IsUniformUsed("dtiCoincidentOffset"))
+  {
+    float factor = 0.0f;
+    float offset = 0.0f;
+    this->GetCoincidentParameters(ren, actor, factor, offset);
+    program->SetUniformf("dtiCoincidentOffset", offset);
+  }
   if (!this->NeedsLineFrame())
   {
     return;

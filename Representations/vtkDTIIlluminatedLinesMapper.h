@@ -110,6 +110,9 @@ protected:
     std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor) override;
   void ReplaceShaderLight(
     std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor) override;
+  /// A constant coincident-topology offset moves the vertices instead of writing gl_FragDepth.
+  void ReplaceShaderCoincidentOffset(
+    std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor) override;
   void SetCameraShaderParameters(
     vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* actor) override;
 

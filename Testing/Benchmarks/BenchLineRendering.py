@@ -3,7 +3,7 @@
 
     pvpython Testing/Benchmarks/BenchLineRendering.py --plugin <DTIFibers.so> [--frames 12]
         [--segments 9000,50000,250000,1000000] [--viewport 1024x768] [--map 4096]
-        [--map-sweep 1024,2048,4096] [--repeat 3] [--markdown out.md]
+        [--map-sweep 1024,2048,4096|none] [--repeat 3] [--markdown out.md]
 
 For each dataset (a dense bundle of helices with the given number of line segments) it orbits
 the camera (Azimuth steps of 360/frames degrees) and times each rendered frame for: flat
@@ -128,7 +128,7 @@ for segments in (int(s) for s in args.segments.split(",")):
 display = last[0]
 display.LineLighting, display.EnableShadows, display.LightMode = 1, 1, "Follow Camera"
 sweep = []
-for size in (int(s) for s in args.map_sweep.split(",") if s):
+for size in (int(s) for s in args.map_sweep.split(",") if s and s != "none"):
     display.ShadowMapSize = size
     samples = []
     for _ in range(args.repeat):
