@@ -12,6 +12,13 @@ file(MAKE_DIRECTORY "${DTIFIBERS_TEST_OUTPUT}")
 # proxy and property must carry a documentation string.
 add_test(NAME Docs.PropertyReference
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/scripts/property_reference.py" --check)
+# The compiled Qt help (Properties panel, "?" button) has a page per proxy with every property.
+get_property(dtifibers_help_qch GLOBAL PROPERTY DTIFIBERS_HELP_QCH)
+if (dtifibers_help_qch)
+  add_test(NAME Docs.Help
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/scripts/check_help.py"
+      "${dtifibers_help_qch}")
+endif ()
 
 if (TARGET ParaView::pvpython)
   add_subdirectory(Python)
