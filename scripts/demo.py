@@ -2,8 +2,10 @@
 
 Run by scripts/demo.sh as
     pvpython --dr scripts/demo.py --plugin <DTIFibers.so> --output-dir <dir>
-It writes PNG pictures into the output folder and prints a short summary. Later stages of the
-pipeline (tracking, spiral curls, illuminated shadowed lines) join here as they land.
+It writes PNG pictures into the output folder and prints a short summary: the pipeline's
+stages on the phantom and on SlicerDMRI's helix, then the example scripts of
+scripts/examples/ (the paper's Figs. 1, 2, 4, 5, 6 and the user guide's workflow), run in this
+process as their tests run them, their pictures in <output-dir>/examples.
 """
 import argparse
 import os
@@ -204,11 +206,30 @@ rows.append(("Phantom > tracking > curls", curl_data.GetNumberOfPoints(),
              % (curl_data.GetNumberOfCells(), curl_data.GetNumberOfPoints())))
 pictures.append(save_lines(curls, "pipeline-curls.png", (30, -70, 150), line_width=3))
 
+# 7. The example scripts (docs/examples.md, docs/user-guide.md), each in a fresh session.
+import glob  # noqa: E402
+import runpy  # noqa: E402
+import sys  # noqa: E402
+
+examples_dir = os.path.join(os.path.dirname(os.path.abspath(__file__)), "examples")
+examples_out = os.path.join(args.output_dir, "examples")
+for script in sorted(glob.glob(os.path.join(examples_dir, "*.py"))):
+    simple.ResetSession()
+    simple.LoadPlugin(args.plugin, remote=False, ns=vars(simple))
+    before = set(glob.glob(os.path.join(examples_out, "*.png")))
+    start = time.perf_counter()
+    sys.argv = [script, "--plugin", args.plugin, "--output-dir", examples_out]
+    runpy.run_path(script, run_name="__main__")
+    written = sorted(set(glob.glob(os.path.join(examples_out, "*.png"))) - before)
+    rows.append(("example " + os.path.splitext(os.path.basename(script))[0], None,
+                 time.perf_counter() - start, "%d picture(s)" % len(written)))
+    pictures += written
+
 print()
 print("DTIFibers demo (%s)" % time.strftime("%Y-%m-%d %H:%M"))
 print("%-32s %10s %10s  %s" % ("stage", "points", "seconds", "result"))
 for name, points, seconds, result in rows:
-    print("%-32s %10d %10.3f  %s" % (name, points, seconds, result))
+    print("%-32s %10s %10.3f  %s" % (name, "-" if points is None else points, seconds, result))
 print("pictures:")
 for p in pictures:
     print("  " + p)
