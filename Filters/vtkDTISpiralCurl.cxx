@@ -10,6 +10,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
+#include <vtkMath.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkNew.h>
@@ -28,6 +29,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h> // madvise
+#endif
+
 vtkStandardNewMacro(vtkDTISpiralCurl);
 
 namespace
@@ -43,34 +48,129 @@ struct Scratch
   dti::curl::Workspace workspace;
 };
 
-// One carried point array: input and output, and whether it may be written from several
-// threads at once (numeric arrays written tuple by tuple into preallocated storage; bit arrays
-// pack neighbours into one byte and strings are objects, so those are copied afterwards).
-// Double and float arrays (tensors, measures: nearly every carried array) are copied through raw
-// pointers; the virtual per-tuple calls of the general path cost as much as the eigen-analysis.
-template <typename T>
-struct RawCarry
+// Asks the kernel to back the 2 MiB-aligned interior of a fresh, not yet touched buffer with
+// transparent huge pages (Linux, THP in "madvise" or "always" mode; a no-op elsewhere). The
+// first touch of new memory is the largest single cost of a first execution on a VM (one page
+// fault per 4 KiB: ~200 MB of analysis and output per million curl vertices); huge pages make
+// that one fault per 2 MiB. Nothing changes in the data; failures are harmless and ignored.
+void AdviseHugePages(void* data, std::size_t bytes)
 {
-  const T* in = nullptr;
-  T* out = nullptr;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t(1) << 21;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (data && end > begin)
+  {
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+void AdviseHugePages(vtkAbstractArray* array)
+{
+  if (array->GetArrayType() == vtkAbstractArray::AoSDataArrayTemplate &&
+    array->GetNumberOfValues() > 0)
+  {
+    AdviseHugePages(array->GetVoidPointer(0),
+      static_cast<std::size_t>(array->GetNumberOfValues()) * array->GetDataTypeSize());
+  }
+}
+
+// Reads points and tensors without a virtual call per tuple when the array is a plain (AOS)
+// double or float array, which is what readers and filters make; other arrays go through
+// vtkDataArray::GetTuple.
+struct TupleReader
+{
+  vtkDataArray* array = nullptr;
+  const double* doubles = nullptr;
+  const float* floats = nullptr;
   int components = 0;
 
-  void Carry(vtkIdType to, vtkIdType a, vtkIdType b, double weight) const
+  explicit TupleReader(vtkDataArray* a)
+    : array(a)
+    , components(a->GetNumberOfComponents())
   {
-    T* o = out + to * components;
-    const T* x = in + a * components;
-    if (weight > 0.0)
+    if (a->GetNumberOfTuples() > 0)
     {
-      const T* y = in + b * components;
+      if (auto* d = vtkAOSDataArrayTemplate<double>::FastDownCast(a))
+        doubles = d->GetPointer(0);
+      else if (auto* f = vtkAOSDataArrayTemplate<float>::FastDownCast(a))
+        floats = f->GetPointer(0);
+    }
+  }
+
+  // Tuple i; `buffer` (components values) is used unless the doubles are read in place.
+  const double* Read(vtkIdType i, double* buffer) const
+  {
+    if (doubles)
+      return doubles + i * components;
+    if (floats)
+    {
+      const float* f = floats + i * components;
       for (int c = 0; c < components; ++c)
-        o[c] = static_cast<T>((1.0 - weight) * x[c] + weight * y[c]);
+        buffer[c] = f[c];
+      return buffer;
+    }
+    array->GetTuple(i, buffer);
+    return buffer;
+  }
+};
+
+// Carries one numeric AOS point array over the curl vertices of one fiber: vertex k of the fiber
+// is input vertex ids[sources[k].first] or, with weight w > 0, interpolated towards the next
+// one, rounded for integer types as vtkDataArray::InterpolateTuple does. Typed loops: the virtual
+// per-tuple calls of the generic path cost as much as an eigen-analysis.
+using CarryFiberFunction = void (*)(const void* in, void* out, int components,
+  const vtkIdType* ids, const dti::curl::Source* sources, vtkIdType start, vtkIdType m);
+
+template <typename T>
+void CarryFiber(const void* in, void* out, int components, const vtkIdType* ids,
+  const dti::curl::Source* sources, vtkIdType start, vtkIdType m)
+{
+  const T* x = static_cast<const T*>(in);
+  T* o = static_cast<T*>(out) + start * components;
+  for (vtkIdType k = 0; k < m; ++k, o += components)
+  {
+    const double w = sources[k].weight;
+    const T* a = x + ids[sources[k].first] * components;
+    if (w > 0.0)
+    {
+      const T* b = x + ids[sources[k].first + 1] * components;
+      for (int c = 0; c < components; ++c)
+      {
+        vtkMath::RoundDoubleToIntegralIfNecessary(
+          static_cast<double>(a[c]) * (1.0 - w) + static_cast<double>(b[c]) * w, o + c);
+      }
     }
     else
     {
-      std::copy(x, x + components, o);
+      for (int c = 0; c < components; ++c)
+        o[c] = a[c];
     }
   }
-};
+}
+
+// The typed carry of `in` into `out` (same type), or null when either is not an AOS array of a
+// numeric type (those take the generic path).
+CarryFiberFunction CarryFunctionOf(vtkAbstractArray* in, vtkAbstractArray* out)
+{
+  if (in->GetArrayType() != vtkAbstractArray::AoSDataArrayTemplate ||
+    out->GetArrayType() != vtkAbstractArray::AoSDataArrayTemplate ||
+    in->GetDataType() != out->GetDataType() || in->GetNumberOfTuples() == 0 ||
+    out->GetNumberOfTuples() == 0)
+  {
+    return nullptr;
+  }
+  switch (in->GetDataType())
+  {
+    vtkTemplateMacro(return &CarryFiber<VTK_TT>);
+    default:
+      return nullptr;
+  }
+}
 
 struct Carried
 {
@@ -78,34 +178,21 @@ struct Carried
   vtkSmartPointer<vtkAbstractArray> out;
   vtkDataArray* inData = nullptr;  // numeric and parallel-safe, else null
   vtkDataArray* outData = nullptr;
-  RawCarry<double> doubles;        // set for vtkAOSDataArrayTemplate<double>
-  RawCarry<float> floats;          // set for vtkAOSDataArrayTemplate<float>
+  CarryFiberFunction carry = nullptr; // typed path (AOS arrays), else the virtual tuple calls
+  const void* inPointer = nullptr;
+  void* outPointer = nullptr;
 };
-
-template <typename T>
-RawCarry<T> RawCarryOf(vtkAbstractArray* in, vtkAbstractArray* out)
-{
-  RawCarry<T> raw;
-  auto* typedIn = vtkAOSDataArrayTemplate<T>::FastDownCast(in);
-  auto* typedOut = vtkAOSDataArrayTemplate<T>::FastDownCast(out);
-  if (typedIn && typedOut && typedIn->GetNumberOfTuples() > 0 && typedOut->GetNumberOfTuples() > 0)
-  {
-    raw.in = typedIn->GetPointer(0);
-    raw.out = typedOut->GetPointer(0);
-    raw.components = typedIn->GetNumberOfComponents();
-  }
-  return raw;
-}
 
 // True when every coordinate of `data` is finite (one parallel pass).
 bool AllFinite(vtkDataArray* data)
 {
+  const TupleReader reader(data);
   vtkSMPThreadLocal<unsigned char> bad(0);
   vtkSMPTools::For(0, data->GetNumberOfTuples(), [&](vtkIdType begin, vtkIdType end) {
-    double x[3];
+    double buffer[3];
     for (vtkIdType i = begin; i < end; ++i)
     {
-      data->GetTuple(i, x);
+      const double* x = reader.Read(i, buffer);
       if (!std::isfinite(x[0] + x[1] + x[2]) &&
         !(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
       {
@@ -290,9 +377,10 @@ int vtkDTISpiralCurl::RequestData(
   // SamplesPerTurn that resamples alike keeps the analysis valid.
   key.maximumSegmentLength = h;
   bool hit = this->Cache && this->Cache->SameKey(key);
+  bool verticesAreInputPoints = false;
   if (!(hit && this->Cache->maximumSegmentLength == h))
   {
-    if (!this->CountVertices(input, h, key.offsets))
+    if (!this->CountVertices(input, h, key.offsets, verticesAreInputPoints))
     {
       return this->CheckAbort() ? 1 : 0;
     }
@@ -306,7 +394,8 @@ int vtkDTISpiralCurl::RequestData(
   if (!hit)
   {
     this->Cache.reset();
-    vtkSmartPointer<vtkPolyData> skeleton = this->Analyze(input, tensors, p, key);
+    vtkSmartPointer<vtkPolyData> skeleton = this->Analyze(
+      input, tensors, p, verticesAreInputPoints, key);
     if (!skeleton)
     {
       output->Initialize();
@@ -322,6 +411,7 @@ int vtkDTISpiralCurl::RequestData(
   vtkNew<vtkPoints> outPoints;
   outPoints->SetDataTypeToDouble();
   outPoints->SetNumberOfPoints(total);
+  AdviseHugePages(outPoints->GetData());
   double* curl = static_cast<vtkDoubleArray*>(outPoints->GetData())->GetPointer(0);
   vtkNew<vtkDoubleArray> displacementArray;
   double* displacement = nullptr;
@@ -330,6 +420,7 @@ int vtkDTISpiralCurl::RequestData(
     displacementArray->SetName(kDisplacement);
     displacementArray->SetNumberOfComponents(3);
     displacementArray->SetNumberOfTuples(total);
+    AdviseHugePages(displacementArray);
     displacement = displacementArray->GetPointer(0);
   }
   const double from = hit ? 0.1 : 0.9;
@@ -362,15 +453,20 @@ int vtkDTISpiralCurl::RequestData(
 }
 
 bool vtkDTISpiralCurl::CountVertices(
-  vtkPolyData* input, double h, std::vector<vtkIdType>& offsets)
+  vtkPolyData* input, double h, std::vector<vtkIdType>& offsets, bool& verticesAreInputPoints)
 {
   vtkCellArray* lines = input->GetLines();
-  vtkPoints* inPoints = input->GetPoints();
+  const TupleReader inPoints(input->GetPoints()->GetData());
   const vtkIdType fiberCount = lines->GetNumberOfCells();
   vtkSMPThreadLocalObject<vtkIdList> localIds;
   vtkSMPThreadLocal<std::vector<dti::Vector3>> localPoints;
   offsets.assign(static_cast<std::size_t>(fiberCount) + 1, 0);
+  // First point id of each fiber whose curl is its own points, unresampled and numbered
+  // consecutively; -1 otherwise. If that holds for all fibers in output order, the output
+  // vertices are the input points and the point arrays pass unchanged.
+  std::vector<vtkIdType> firstId(static_cast<std::size_t>(fiberCount), -1);
   if (!InBlocks(this, fiberCount, 0.0, 0.1, 5, [&](vtkIdType begin, vtkIdType end) {
+        double buffer[3];
         for (vtkIdType c = begin; c < end; ++c)
         {
           vtkIdType n = 0;
@@ -378,21 +474,32 @@ bool vtkDTISpiralCurl::CountVertices(
           lines->GetCellAtId(c, n, ids, localIds.Local());
           std::vector<dti::Vector3>& points = localPoints.Local();
           points.resize(static_cast<std::size_t>(n));
+          bool consecutive = true;
           for (vtkIdType i = 0; i < n; ++i)
-            inPoints->GetPoint(ids[i], points[i].data());
+          {
+            const double* x = inPoints.Read(ids[i], buffer);
+            points[i] = dti::Vector3(x[0], x[1], x[2]);
+            consecutive = consecutive && ids[i] == ids[0] + i;
+          }
           const std::int64_t m = dti::curl::ResampledCount(points.data(), n, h);
           offsets[c + 1] =
             static_cast<vtkIdType>(std::min<std::int64_t>(m, kMaximumOutputVertices + 1));
+          if (consecutive && m == n && n > 0)
+            firstId[c] = ids[0];
         }
       }))
   {
     return false;
   }
+  verticesAreInputPoints = true;
   for (vtkIdType c = 0; c < fiberCount; ++c)
   {
+    verticesAreInputPoints = verticesAreInputPoints &&
+      (firstId[c] == offsets[c] || offsets[c + 1] == 0);
     offsets[c + 1] = std::min<vtkIdType>(offsets[c] + offsets[c + 1], kMaximumOutputVertices + 1);
   }
   const vtkIdType total = offsets[fiberCount];
+  verticesAreInputPoints = verticesAreInputPoints && total == input->GetNumberOfPoints();
   if (total > kMaximumOutputVertices)
   {
     vtkErrorMacro("The curls would need more than "
@@ -405,28 +512,41 @@ bool vtkDTISpiralCurl::CountVertices(
 }
 
 vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDataArray* tensors,
-  const dti::curl::Parameters& p, AnalysisCache& cache)
+  const dti::curl::Parameters& p, bool verticesAreInputPoints, AnalysisCache& cache)
 {
   vtkCellArray* lines = input->GetLines();
-  vtkPoints* inPoints = input->GetPoints();
+  const TupleReader inPoints(input->GetPoints()->GetData());
+  const TupleReader inTensors(tensors);
   const vtkIdType fiberCount = lines->GetNumberOfCells();
   const dti::ComponentOrder order = dtivtk::TensorOrder(tensors);
   vtkSMPThreadLocalObject<vtkIdList> localIds;
   vtkSMPThreadLocal<Scratch> localScratch;
 
   // Gathers fiber `c` into the thread's buffers; returns its point ids.
-  auto gather = [&](vtkIdType c, bool withTensors, vtkIdType& n) -> const vtkIdType* {
+  auto gather = [&](vtkIdType c, vtkIdType& n) -> const vtkIdType* {
     const vtkIdType* ids = nullptr;
     lines->GetCellAtId(c, n, ids, localIds.Local());
     Scratch& s = localScratch.Local();
     s.points.resize(static_cast<std::size_t>(n));
-    if (withTensors)
-      s.tensors.resize(static_cast<std::size_t>(n));
+    s.tensors.resize(static_cast<std::size_t>(n));
+    double buffer[9];
     for (vtkIdType i = 0; i < n; ++i)
     {
-      inPoints->GetPoint(ids[i], s.points[i].data());
-      if (withTensors)
-        s.tensors[i] = dtivtk::ReadTensor(tensors, ids[i], order);
+      const double* x = inPoints.Read(ids[i], buffer);
+      s.points[i] = dti::Vector3(x[0], x[1], x[2]);
+      const double* v = inTensors.Read(ids[i], buffer);
+      if (order == dti::ComponentOrder::Vtk9)
+      {
+        // dti::ReadTensor's Vtk9 case, inlined (an out-of-line call per vertex showed in
+        // profiles): the mean of the two off-diagonal copies, equal copies unchanged.
+        auto mean = [](double a, double b) { return a == b ? a : 0.5 * a + 0.5 * b; };
+        const double xy = mean(v[1], v[3]), xz = mean(v[2], v[6]), yz = mean(v[5], v[7]);
+        s.tensors[i] << v[0], xy, xz, xy, v[4], yz, xz, yz, v[8];
+      }
+      else
+      {
+        s.tensors[i] = dti::ReadTensor(v, order);
+      }
     }
     return ids;
   };
@@ -434,12 +554,14 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   const std::vector<vtkIdType>& offsets = cache.offsets;
   const vtkIdType total = offsets[fiberCount];
   cache.analysis.reset(new dti::curl::Analysis[static_cast<std::size_t>(total)]);
+  AdviseHugePages(cache.analysis.get(), sizeof(dti::curl::Analysis) * total);
 
-  // 1. The carried point arrays.
+  // 1. The carried point arrays. When the curl vertices are the input points (no resampling,
+  // points numbered fiber after fiber), the input arrays are passed as they are: no copy.
   vtkPointData* inPD = input->GetPointData();
   std::vector<Carried> carried;
   bool anySerial = false;
-  for (int a = 0; a < inPD->GetNumberOfArrays(); ++a)
+  for (int a = 0; a < inPD->GetNumberOfArrays() && !verticesAreInputPoints; ++a)
   {
     Carried k;
     k.in = inPD->GetAbstractArray(a); // an input "Displacement" is replaced by ours, by name
@@ -452,8 +574,13 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
     {
       k.inData = vtkDataArray::SafeDownCast(k.in);
       k.outData = vtkDataArray::SafeDownCast(k.out);
-      k.doubles = RawCarryOf<double>(k.in, k.out);
-      k.floats = RawCarryOf<float>(k.in, k.out);
+      k.carry = CarryFunctionOf(k.in, k.out);
+      if (k.carry)
+      {
+        AdviseHugePages(k.out);
+        k.inPointer = k.in->GetVoidPointer(0);
+        k.outPointer = k.out->GetVoidPointer(0);
+      }
     }
     anySerial = anySerial || !k.inData;
     carried.push_back(k);
@@ -466,34 +593,41 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
         for (vtkIdType c = begin; c < end; ++c)
         {
           vtkIdType n = 0;
-          const vtkIdType* ids = gather(c, true, n);
+          const vtkIdType* ids = gather(c, n);
           Scratch& s = localScratch.Local();
           const vtkIdType start = offsets[c];
           const vtkIdType m = offsets[c + 1] - start;
           s.sources.resize(static_cast<std::size_t>(m));
           dti::curl::AnalyzeFiber(p, s.points.data(), s.tensors.data(), n, s.workspace,
-            cache.analysis.get() + start, s.sources.data());
-          for (vtkIdType k = 0; k < m; ++k)
+            cache.analysis.get() + start, carried.empty() ? nullptr : s.sources.data());
+          for (const Carried& array : carried)
           {
-            const dti::curl::Source& source = s.sources[k];
-            const vtkIdType a = ids[source.first];
-            const vtkIdType b = source.weight > 0.0 ? ids[source.first + 1] : a;
-            for (const Carried& array : carried)
+            if (array.carry)
             {
-              if (array.doubles.in)
-                array.doubles.Carry(start + k, a, b, source.weight);
-              else if (array.floats.in)
-                array.floats.Carry(start + k, a, b, source.weight);
-              else if (!array.inData)
-                continue;
-              else if (source.weight > 0.0)
+              array.carry(array.inPointer, array.outPointer, array.in->GetNumberOfComponents(),
+                ids, s.sources.data(), start, m);
+              continue;
+            }
+            if (!array.inData)
+              continue;
+            for (vtkIdType k = 0; k < m; ++k)
+            {
+              const dti::curl::Source& source = s.sources[k];
+              const vtkIdType a = ids[source.first];
+              if (source.weight > 0.0)
                 array.outData->InterpolateTuple(
-                  start + k, a, array.inData, b, array.inData, source.weight);
+                  start + k, a, array.inData, ids[source.first + 1], array.inData, source.weight);
               else
                 array.outData->SetTuple(start + k, a, array.inData);
             }
-            if (anySerial)
-              nearest[start + k] = source.weight < 0.5 ? a : b;
+          }
+          if (anySerial)
+          {
+            for (vtkIdType k = 0; k < m; ++k)
+            {
+              const dti::curl::Source& source = s.sources[k];
+              nearest[start + k] = ids[source.first + (source.weight < 0.5 ? 0 : 1)];
+            }
           }
         }
       }))
@@ -516,6 +650,7 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
   vtkNew<vtkIdTypeArray> connectivity;
   connectivity->SetNumberOfTuples(total);
+  AdviseHugePages(connectivity);
   vtkIdType* connectivityIds = connectivity->GetPointer(0);
   vtkSMPTools::For(0, total, [&](vtkIdType begin, vtkIdType end) {
     for (vtkIdType k = begin; k < end; ++k)
@@ -526,6 +661,11 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   auto skeleton = vtkSmartPointer<vtkPolyData>::New();
   skeleton->SetLines(outLines);
   vtkPointData* outPD = skeleton->GetPointData();
+  if (verticesAreInputPoints)
+  {
+    outPD->ShallowCopy(inPD); // the same arrays and active attributes
+    return skeleton;
+  }
   for (const Carried& array : carried)
   {
     outPD->AddArray(array.out);

@@ -113,8 +113,8 @@ public:
 
   ///@{
   /// Keeps the eigen-analysis of the last input (80 bytes per output vertex) so that changing
-  /// only Amplitude, RandomPhase or RandomSeed recomputes the curls without it (about 30 times less
-  /// CPU time, docs/spiral-curl.md). The cache is keyed on the input's and the tensor array's
+  /// only Amplitude, RandomPhase or RandomSeed recomputes the curls without it (about 15 times less
+  /// CPU time than a first execution, docs/spiral-curl.md). The cache is keyed on the input's and the tensor array's
   /// modification times, the amplitude mapping and cp range, and the resampling (a new Frequency
   /// or SamplesPerTurn that resamples the fibers alike, e.g. dense fibers, keeps it). Off:
   /// nothing is kept. Default on.
@@ -152,11 +152,15 @@ private:
   std::unique_ptr<AnalysisCache> Cache;
 
   // Where each fiber starts in the output for the longest segment h (offsets has one entry per
-  // fiber and the total at the end); false after an error (too many vertices) or an abort.
-  bool CountVertices(vtkPolyData* input, double h, std::vector<vtkIdType>& offsets);
+  // fiber and the total at the end), and whether the output vertices are exactly the input
+  // points in their order (nothing resampled); false after an error (too many vertices) or an
+  // abort.
+  bool CountVertices(vtkPolyData* input, double h, std::vector<vtkIdType>& offsets,
+    bool& verticesAreInputPoints);
 
   // Resampling, eigen-analysis and carried arrays of `input` into `cache` (offsets, analysis);
-  // returns the output's lines and point arrays, or null after an error or an abort.
+  // returns the output's lines and point arrays (the input's own arrays when
+  // verticesAreInputPoints), or null after an error or an abort.
   vtkSmartPointer<vtkPolyData> Analyze(vtkPolyData* input, vtkDataArray* tensors,
-    const dti::curl::Parameters& p, AnalysisCache& cache);
+    const dti::curl::Parameters& p, bool verticesAreInputPoints, AnalysisCache& cache);
 };

@@ -2,6 +2,7 @@
 #include "DTISpiralCurl.h"
 
 #include "DTIEigenSystem.h"
+#include "DTISpiralCurlWarmFrame.h"
 
 #include <Eigen/Geometry>
 
@@ -35,8 +36,8 @@ inline Vector3 Direction(const Vector3& v)
   {
     return Vector3::Zero();
   }
-  const Vector3 w = v / m;
-  return w / w.norm();
+  const Vector3 w = v * (1.0 / m);
+  return w * (1.0 / w.norm());
 }
 
 // Some unit vector perpendicular to unit `axis` (deterministic): the coordinate axis along which
@@ -256,66 +257,64 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
     return;
   }
   const double h = MaximumSegmentLength(p);
-  const EigenSolver solver = DefaultEigenSolver();
   Parameters unit = p; // amplitudes for A = 1: A is applied by SynthesizeFiber
   unit.amplitude = 1.0;
 
   // Unit direction of every segment (zero for duplicate points) and, for every vertex, the
   // direction of the nearest non-degenerate segment at or after it.
+  // Also every segment's length and the number of curl vertices (as ResampledCount).
   std::vector<Vector3>& direction = workspace.segmentDirection;
   std::vector<Vector3>& next = workspace.nextDirection;
+  std::vector<double>& segmentLength = workspace.segmentLength;
   direction.resize(static_cast<std::size_t>(n));
   next.resize(static_cast<std::size_t>(n));
+  segmentLength.resize(static_cast<std::size_t>(n));
   direction[n - 1] = Vector3::Zero();
   next[n - 1] = Vector3::Zero();
+  segmentLength[n - 1] = 0.0;
+  std::int64_t m = 1;
   for (std::int64_t j = n - 2; j >= 0; --j)
   {
-    direction[j] = Direction(points[j + 1] - points[j]);
+    const Vector3 step = points[j + 1] - points[j];
+    segmentLength[j] = step.norm();
+    m += SegmentParts(segmentLength[j], h);
+    direction[j] = Direction(step);
     next[j] = direction[j].isZero() ? next[j + 1] : direction[j];
   }
 
-  CarriedFrame frame;
+  // 1. Positions, arc lengths, tangents and tensors of the (resampled) vertices.
+  std::vector<Tensor>& tensor = workspace.tensor;
+  std::vector<Vector3>& tangent = workspace.tangent;
+  std::vector<EigenSystem>& eigen = workspace.eigen;
+  tensor.resize(static_cast<std::size_t>(m));
+  tangent.resize(static_cast<std::size_t>(m));
+  eigen.resize(static_cast<std::size_t>(m));
   Vector3 before = Vector3::Zero(); // direction of the nearest non-degenerate segment before
   double arc = 0.0;                 // arc length of F up to vertex j
   std::int64_t k = 0;               // output vertex
   for (std::int64_t j = 0; j < n; ++j)
   {
-    const double length = j + 1 < n ? (points[j + 1] - points[j]).norm() : 0.0;
+    const double length = segmentLength[j];
     const std::int64_t parts = j + 1 < n ? SegmentParts(length, h) : 1;
     for (std::int64_t q = 0; q < parts; ++q, ++k)
     {
       const double s = static_cast<double>(q) / static_cast<double>(parts);
       Analysis& a = analysis[k];
-      Tensor d;
-      Vector3 tangent;
       if (q == 0)
       {
         a.position = points[j];
-        d = tensors[j];
-        tangent = Direction(before + next[j]);
-        if (tangent.isZero())
-          tangent = next[j].isZero() ? before : next[j]; // hairpin or end of fiber
+        tensor[k] = tensors[j];
+        tangent[k] = Direction(before + next[j]);
+        if (tangent[k].isZero())
+          tangent[k] = next[j].isZero() ? before : next[j]; // hairpin or end of fiber
       }
       else
       {
         a.position = (1.0 - s) * points[j] + s * points[j + 1];
-        d = (1.0 - s) * tensors[j] + s * tensors[j + 1];
-        tangent = direction[j];
+        tensor[k] = (1.0 - s) * tensors[j] + s * tensors[j + 1];
+        tangent[k] = direction[j];
       }
       a.t = arc + s * length;
-      double a2 = 0.0;
-      double a3 = 0.0;
-      const EigenSystem es = ComputeEigenSystem(d, solver);
-      if (es.Valid() && Amplitudes(unit, es.values, a2, a3))
-      {
-        CurlFrame(es, tangent, frame);
-        a.u2 = a2 * frame.e2;
-        a.u3 = a3 * frame.e3;
-      }
-      else
-      {
-        a.u2 = a.u3 = Vector3::Zero();
-      }
       if (source)
       {
         source[k].first = j;
@@ -328,30 +327,110 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
     }
     arc += length;
   }
+
+  // 2. The eigen-analysis, warm-started along the fiber (DTISpiralCurlWarmFrame.h).
+  FiberEigenSystems(tensor.data(), m, eigen.data());
+
+  // 3. Frames made continuous, and amplitudes.
+  CarriedFrame frame;
+  for (k = 0; k < m; ++k)
+  {
+    Analysis& a = analysis[k];
+    const EigenSystem& es = eigen[k];
+    double a2 = 0.0;
+    double a3 = 0.0;
+    if (es.Valid() && Amplitudes(unit, es.values, a2, a3))
+    {
+      CurlFrame(es, tangent[k], frame);
+      a.u2 = a2 * frame.e2;
+      a.u3 = a3 * frame.e3;
+    }
+    else
+    {
+      a.u2 = a.u3 = Vector3::Zero();
+    }
+  }
+}
+
+void SinCos(const double* x, std::int64_t n, double* sine, double* cosine)
+{
+  // Reduction x = k pi/2 + r, |r| <= pi/4, with pi/2 in three parts (fdlibm's pio2_1, pio2_2,
+  // pio2_3: the first two have 33 bits, so k * part is exact for |k| < 2^20), then fdlibm's
+  // minimax kernels __kernel_sin / __kernel_cos (errors below 1 ulp on [-pi/4, pi/4]). The
+  // rounding of x 2/pi to an integer is the 1.5 * 2^52 trick (no SSE4.1 needed). Branch-free, so
+  // that the loop vectorizes; callers keep |x| <= kSinCosLimit.
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;
+  constexpr double kPio2_3 = 2.02226624871116645580e-21;
+  constexpr double kRound = 6755399441055744.0; // 1.5 * 2^52
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  for (std::int64_t i = 0; i < n; ++i)
+  {
+    const double k = (x[i] * kTwoOverPi + kRound) - kRound;
+    const double r = ((x[i] - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
+    const double z = r * r;
+    const double sr = r + (z * r) * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    const double cr6 = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    const double hz = 0.5 * z;
+    const double w = 1.0 - hz;
+    const double cr = w + (((1.0 - w) - hz) + z * cr6);
+    const int q = static_cast<int>(k) & 3;
+    const double s0 = (q & 1) ? cr : sr;
+    const double c0 = (q & 1) ? sr : cr;
+    sine[i] = (q & 2) ? -s0 : s0;
+    cosine[i] = ((q + 1) & 2) ? -c0 : c0;
+  }
 }
 
 void SynthesizeFiber(const Parameters& p, std::uint64_t fiberIndex, const Analysis* analysis,
   std::int64_t m, double* curl, double* displacement)
 {
   const double phase = FiberPhaseAngle(p, fiberIndex);
-  for (std::int64_t k = 0; k < m; ++k)
+  // Angles grow along the fiber (t is an arc length, W > 0): the last one bounds them all.
+  const bool fast = m > 0 && p.frequency * analysis[m - 1].t + phase <= kSinCosLimit;
+  constexpr std::int64_t kBlock = 64;
+  double angle[kBlock], sine[kBlock], cosine[kBlock];
+  for (std::int64_t start = 0; start < m; start += kBlock)
   {
-    const Analysis& a = analysis[k];
-    const double angle = p.frequency * a.t + phase;
-    const Vector3 offset = (p.amplitude * std::cos(angle)) * a.u2 +
-      (p.amplitude * std::sin(angle)) * a.u3;
-    if (curl)
+    const std::int64_t count = std::min(kBlock, m - start);
+    for (std::int64_t i = 0; i < count; ++i)
+      angle[i] = p.frequency * analysis[start + i].t + phase;
+    if (fast)
     {
-      const Vector3 c = a.position + offset;
-      curl[3 * k] = c[0];
-      curl[3 * k + 1] = c[1];
-      curl[3 * k + 2] = c[2];
+      SinCos(angle, count, sine, cosine);
     }
-    if (displacement)
+    else
     {
-      displacement[3 * k] = offset[0];
-      displacement[3 * k + 1] = offset[1];
-      displacement[3 * k + 2] = offset[2];
+      for (std::int64_t i = 0; i < count; ++i)
+      {
+        sine[i] = std::sin(angle[i]);
+        cosine[i] = std::cos(angle[i]);
+      }
+    }
+    for (std::int64_t i = 0; i < count; ++i)
+    {
+      const std::int64_t k = start + i;
+      const Analysis& a = analysis[k];
+      const Vector3 offset = (p.amplitude * cosine[i]) * a.u2 + (p.amplitude * sine[i]) * a.u3;
+      if (curl)
+      {
+        const Vector3 c = a.position + offset;
+        curl[3 * k] = c[0];
+        curl[3 * k + 1] = c[1];
+        curl[3 * k + 2] = c[2];
+      }
+      if (displacement)
+      {
+        displacement[3 * k] = offset[0];
+        displacement[3 * k + 1] = offset[1];
+        displacement[3 * k + 2] = offset[2];
+      }
     }
   }
 }

@@ -39,12 +39,17 @@
 // non-degenerate segments on both sides (duplicate points skipped); inside a segment it is that
 // segment's direction. A fiber of one point (or only duplicate points) has no tangent.
 //
+// The eigen-analysis of a fiber's (resampled) tensors is warm-started from vertex to vertex
+// (DTISpiralCurlWarmFrame.h: the contract and accuracy of dti::ComputeEigenSystem, which it
+// falls back to for first vertices, jumps and near-degenerate tensors).
+//
 // No heap allocation happens per vertex: the caller gives the output buffers; FiberCurl's
-// scratch (one tangent per segment, the analysis) lives in a Workspace the caller reuses across
-// fibers. AnalyzeFiber / SynthesizeFiber split the work so that callers can cache the
+// scratch (per segment and per curl vertex, the analysis) lives in a Workspace the caller
+// reuses across fibers. AnalyzeFiber / SynthesizeFiber split the work so that callers can cache the
 // expensive, parameter-independent half (vtkDTISpiralCurl does).
 #pragma once
 
+#include "DTIEigenSystem.h"
 #include "DTITensor.h"
 
 #include <cstdint>
@@ -117,8 +122,10 @@ struct Source
 
 /// One curl vertex before the parameters that are cheap to change (A, W in the angle, phase)
 /// are applied: the curl is C = position + A (cos(W t + phi0) u2 + sin(W t + phi0) u3).
-/// Computing it needs the eigen-analysis (~200 ns); applying it takes a few ns, so a caller
-/// that keeps these can redo the curl for a new A, seed or phase without any eigen-analysis.
+/// Computing it needs the eigen-analysis (warm-started along the fiber, DTISpiralCurlWarmFrame.h:
+/// ~60-80 ns per vertex, ~200 ns where the full solver is needed) and the frame rules;
+/// applying it takes ~10 ns, so a caller that keeps these can redo the curl for a new A, seed or
+/// phase without any eigen-analysis.
 /// (No default values: AnalyzeFiber writes every field, and large arrays of these need not be
 /// filled first.)
 struct Analysis
@@ -134,6 +141,10 @@ struct Workspace
 {
   std::vector<Vector3> segmentDirection;
   std::vector<Vector3> nextDirection;
+  std::vector<double> segmentLength;
+  std::vector<Tensor> tensor;       ///< per curl vertex
+  std::vector<Vector3> tangent;     ///< per curl vertex
+  std::vector<EigenSystem> eigen;   ///< per curl vertex
   std::vector<Analysis> analysis;
 };
 
@@ -151,6 +162,12 @@ struct FiberOutput
 /// (the last two only through MaximumSegmentLength), not on amplitude or phase.
 void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tensors,
   std::int64_t n, Workspace& workspace, Analysis* analysis, Source* source);
+
+/// sin and cos of x[0..n) (errors below ~1 ulp, measured in TestSpiralCurlWarmFrame.cxx), for
+/// |x| <= kSinCosLimit; several times faster than std::sin and std::cos and vectorizable
+/// (SynthesizeFiber uses it, and std::sin / std::cos for fibers with larger angles).
+constexpr double kSinCosLimit = 1e5;
+void SinCos(const double* x, std::int64_t n, double* sine, double* cosine);
 
 /// The cheap half: the curl (and displacement) of `m` analysed vertices of fiber `fiberIndex`
 /// for the amplitude, frequency and phase of `p`. `curl` or `displacement` may be null.

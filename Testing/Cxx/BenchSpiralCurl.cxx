@@ -1,16 +1,19 @@
 // BenchSpiralCurl.cxx: output vertices per second of dti::curl::FiberCurl (DTISpiralCurl.h).
 //
 // A standalone program (no gtest), Release build. Usage:
-//   BenchSpiralCurl [threads=2] [repetitions=7]
-// Workload: 2000 fibers of 500 vertices (1M curl vertices), steps of 0.3 mm along a gently
-// curved path, tensors with random frames and DTI-like eigenvalues (1.7, 0.5, 0.3)e-3 plus noise;
-// W = 1 rad/mm, 16 samples per turn (h = 0.39 mm: no resampling), and the same fibers with
-// 1 mm steps (every segment split in 3: about 1M output vertices from 333k input vertices).
+//   BenchSpiralCurl [threads=2] [repetitions=7] [only workloads whose name contains this]
+// Workload: 2000 fibers of 500 vertices (1M curl vertices), steps of 0.3 mm along a random-walk
+// path, tensors as along a tracked fiber (see MakeFibers) with DTI-like eigenvalues
+// (1.7, 0.5, 0.3)e-3; W = 1 rad/mm, 16 samples per turn (h = 0.39 mm: no resampling), the same
+// with 1 mm steps (every segment split in 3: about 1M output vertices from 333k input
+// vertices), and dense fibers whose tensors have random frames at every vertex (worst case).
 // Fibers are split statically over std::threads (the core is VTK-free); prints the median of the
 // repetitions, in million output vertices per second, for the full curl (FiberCurl: resampling,
 // eigen-analysis, frames, synthesis) and for SynthesizeFiber alone on a cached analysis (what
 // vtkDTISpiralCurl runs when only the amplitude or the phase changed).
+#include "DTIEigenSystem.h"
 #include "DTISpiralCurl.h"
+#include "DTISpiralCurlWarmFrame.h"
 
 #include <Eigen/Geometry>
 
@@ -19,13 +22,25 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
 namespace
 {
 using dti::Tensor;
+
+// CPU seconds of the whole process (all threads) or of the calling thread: on a shared machine
+// they are steadier than wall time.
+double CpuSeconds(clockid_t clock = CLOCK_PROCESS_CPUTIME_ID)
+{
+  timespec t;
+  clock_gettime(clock, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 using dti::Vector3;
 
 struct Fibers
@@ -35,26 +50,46 @@ struct Fibers
   std::vector<std::int64_t> start; // fiber f: [start[f], start[f + 1])
 };
 
-Fibers MakeFibers(int count, int length, double step, std::mt19937_64& rng)
+// Random-walk fibers (direction noise 0.05 per step). Tensors either with random frames at
+// every vertex (the worst case for the warm-started frame: every vertex goes to the full
+// solver), or as along a tracked fiber: e1 along the step, e2 carried along and twisting
+// 0.01 rad per step about e1, eigenvalues varying smoothly around (1.7, 0.5, 0.3)e-3.
+Fibers MakeFibers(int count, int length, double step, bool tracked, std::mt19937_64& rng)
 {
   std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 6.283185307179586);
   Fibers f;
   f.start.push_back(0);
   for (int i = 0; i < count; ++i)
   {
     Vector3 p(normal(rng), normal(rng), normal(rng));
     Vector3 direction = Vector3(normal(rng), normal(rng), normal(rng)).normalized();
+    Vector3 e2 = direction.unitOrthogonal();
+    const double phase = uniform(rng);
     for (int k = 0; k < length; ++k)
     {
       f.points.push_back(p);
-      Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
-      q.normalize();
-      const Eigen::Matrix3d r = q.toRotationMatrix();
-      const Vector3 l(1.7e-3 + 1e-4 * normal(rng), 0.5e-3 + 1e-4 * normal(rng),
-        0.3e-3 + 1e-4 * normal(rng));
-      f.tensors.push_back(r * l.asDiagonal() * r.transpose());
-      direction = (direction + 0.05 * Vector3(normal(rng), normal(rng), normal(rng))).normalized();
+      if (tracked)
+      {
+        e2 = (e2 - e2.dot(direction) * direction).normalized();
+        e2 = Eigen::AngleAxisd(0.01, direction) * e2;
+        const Vector3 e3 = direction.cross(e2);
+        const double c = std::sin(0.05 * k + phase);
+        const Vector3 l(1.7e-3 + 1e-4 * c, 0.5e-3 + 0.5e-4 * c, 0.3e-3 - 0.5e-4 * c);
+        f.tensors.push_back(l[0] * direction * direction.transpose() +
+          l[1] * e2 * e2.transpose() + l[2] * e3 * e3.transpose());
+      }
+      else
+      {
+        Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+        q.normalize();
+        const Eigen::Matrix3d r = q.toRotationMatrix();
+        const Vector3 l(1.7e-3 + 1e-4 * normal(rng), 0.5e-3 + 1e-4 * normal(rng),
+          0.3e-3 + 1e-4 * normal(rng));
+        f.tensors.push_back(r * l.asDiagonal() * r.transpose());
+      }
       p += step * direction;
+      direction = (direction + 0.05 * Vector3(normal(rng), normal(rng), normal(rng))).normalized();
     }
     f.start.push_back(static_cast<std::int64_t>(f.points.size()));
   }
@@ -113,23 +148,75 @@ void Run(const char* name, const Fibers& f, int threads, int repetitions, bool s
         f.start[i + 1] - f.start[i], workspace, analysis.data() + offsets[i], nullptr);
   }
   const std::vector<dti::curl::Analysis>* cached = synthesisOnly ? &analysis : nullptr;
-  std::vector<double> seconds;
+  std::vector<double> seconds, cpu;
   Pass(p, f, threads, curl, offsets, cached); // warm-up
   for (int r = 0; r < repetitions; ++r)
   {
     p.randomSeed = r; // as a user changing the phase
+    const double cpu0 = CpuSeconds();
     seconds.push_back(Pass(p, f, threads, curl, offsets, cached));
+    cpu.push_back(CpuSeconds() - cpu0);
   }
   std::sort(seconds.begin(), seconds.end());
+  std::sort(cpu.begin(), cpu.end());
   const double median = seconds[seconds.size() / 2];
   double checksum = 0.0;
   for (double c : curl)
     checksum += c;
-  std::printf("| %s | %d | %lld | %lld | %.1f | %.1f | %.1f |\n", name, threads,
+  std::printf("| %s | %d | %lld | %lld | %.1f | %.1f | %.1f | %.0f |\n", name, threads,
     static_cast<long long>(f.points.size()), static_cast<long long>(offsets.back()),
-    1e3 * median, offsets.back() / median / 1e6, offsets.back() / seconds.front() / 1e6);
+    1e3 * median, offsets.back() / median / 1e6, offsets.back() / seconds.front() / 1e6,
+    1e9 * cpu[cpu.size() / 2] / offsets.back());
   if (!std::isfinite(checksum))
     std::printf("non-finite output!\n");
+}
+
+// How the warm-started frame fares on the fibers' own tensors (no resampling): the share of
+// vertices it solves, its mean number of steps per vertex, and one thread's ns per tensor of
+// the eigen-analysis alone (median of `repetitions`) for the full solver at every vertex, one
+// warm chain per fiber (WarmEigenSystem), and the fiber cut into lockstep runs
+// (FiberEigenSystems, what AnalyzeFiber runs); thread CPU time.
+void EigenTimings(const char* name, const Fibers& f, int repetitions)
+{
+  const std::size_t n = f.tensors.size();
+  std::vector<dti::EigenSystem> out(n);
+  std::vector<double> full, chain, lanes;
+  dti::curl::WarmFrame statistics;
+  auto seconds = [](auto&& work) {
+    const double begin = CpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+    work();
+    return CpuSeconds(CLOCK_THREAD_CPUTIME_ID) - begin;
+  };
+  for (int r = 0; r < repetitions; ++r)
+  {
+    full.push_back(seconds([&] {
+      for (std::size_t k = 0; k < n; ++k)
+        out[k] = dti::ComputeEigenSystem(f.tensors[k]);
+    }));
+    chain.push_back(seconds([&] {
+      for (std::size_t i = 0; i + 1 < f.start.size(); ++i)
+      {
+        dti::curl::WarmFrame frame;
+        for (std::int64_t k = f.start[i]; k < f.start[i + 1]; ++k)
+          out[k] = dti::curl::WarmEigenSystem(f.tensors[k], frame);
+      }
+    }));
+    statistics = dti::curl::WarmFrame();
+    lanes.push_back(seconds([&] {
+      for (std::size_t i = 0; i + 1 < f.start.size(); ++i)
+        dti::curl::FiberEigenSystems(f.tensors.data() + f.start[i], f.start[i + 1] - f.start[i],
+          out.data() + f.start[i], &statistics);
+    }));
+  }
+  auto median = [n](std::vector<double>& t) {
+    std::sort(t.begin(), t.end());
+    return 1e9 * t[t.size() / 2] / n;
+  };
+  const double vertices = static_cast<double>(statistics.warmCount + statistics.fullCount);
+  std::printf("%s: warm-started on %.1f%% of the vertices, %.2f steps per vertex; ns per "
+              "tensor: full solver %.1f, one warm chain %.1f, lockstep runs %.1f\n",
+    name, 100.0 * statistics.warmCount / vertices, statistics.stepCount / vertices,
+    median(full), median(chain), median(lanes));
 }
 } // namespace
 
@@ -137,14 +224,31 @@ int main(int argc, char** argv)
 {
   const int threads = argc > 1 ? std::max(1, std::atoi(argv[1])) : 2;
   const int repetitions = argc > 2 ? std::max(1, std::atoi(argv[2])) : 7;
+  // Optional: only the workloads whose name contains this (for profiling one of them).
+  const std::string only = argc > 3 ? argv[3] : "";
+  auto chosen = [&](const char* name) { return std::string(name).find(only) != std::string::npos; };
   std::mt19937_64 rng(42);
-  const Fibers dense = MakeFibers(2000, 500, 0.3, rng);
-  const Fibers sparse = MakeFibers(2000, 167, 1.0, rng);
+  const Fibers dense = MakeFibers(2000, 500, 0.3, true, rng);
+  const Fibers sparse = MakeFibers(2000, 167, 1.0, true, rng);
+  const Fibers random = MakeFibers(2000, 500, 0.3, false, rng);
+  if (only.empty())
+  {
+    EigenTimings("tracked-like dense", dense, repetitions);
+    EigenTimings("tracked-like sparse (input vertices)", sparse, repetitions);
+    EigenTimings("random frames", random, repetitions);
+  }
   std::printf("| workload | threads | input vertices | output vertices | median ms | "
-              "median M vertices/s | best M vertices/s |\n|---|---|---|---|---|---|---|\n");
-  Run("dense (0.3 mm steps, no resampling)", dense, threads, repetitions, false);
-  Run("sparse (1 mm steps, resampled x3)", sparse, threads, repetitions, false);
-  Run("dense, analysis cached (new A or phase)", dense, threads, repetitions, true);
-  Run("sparse, analysis cached (new A or phase)", sparse, threads, repetitions, true);
+              "median M vertices/s | best M vertices/s | median CPU ns / vertex (all threads) |\n"
+              "|---|---|---|---|---|---|---|---|\n");
+  if (chosen("tracked-like, dense (0.3 mm steps, no resampling)"))
+    Run("tracked-like, dense (0.3 mm steps, no resampling)", dense, threads, repetitions, false);
+  if (chosen("tracked-like, sparse (1 mm steps, resampled x3)"))
+    Run("tracked-like, sparse (1 mm steps, resampled x3)", sparse, threads, repetitions, false);
+  if (chosen("random frames, dense (full solver at every vertex)"))
+    Run("random frames, dense (full solver at every vertex)", random, threads, repetitions, false);
+  if (chosen("dense, analysis cached (new A or phase)"))
+    Run("dense, analysis cached (new A or phase)", dense, threads, repetitions, true);
+  if (chosen("sparse, analysis cached (new A or phase)"))
+    Run("sparse, analysis cached (new A or phase)", sparse, threads, repetitions, true);
   return 0;
 }

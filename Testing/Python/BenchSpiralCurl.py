@@ -1,9 +1,12 @@
 """Benchmark of the DTI Spiral Curl filter (not a ctest: the name does not start with Test).
 
-    pvpython Testing/Python/BenchSpiralCurl.py --plugin <DTIFibers.so> [--threads 2] [--repetitions 7]
+    pvpython Testing/Python/BenchSpiralCurl.py --plugin <DTIFibers.so> [--threads 2]
+        [--repetitions 7] [--tensors tracked|random] [--step 0.3|1.0]
 
-2000 fibers of 500 vertices (0.3 mm steps, random DTI-like tensors, 9 components, plus a scalar
-point array), A = 2 mm, W = 1 rad/mm, 16 samples per turn (no resampling): 1M output vertices.
+2000 random-walk fibers of 500 vertices (0.3 mm steps; with --step 1.0, 150 vertices whose
+segments are all resampled x3), DTI-like tensors (9 components; as along tracked fibers, or with
+a random frame at every vertex) plus a scalar point array, A = 2 mm, W = 1 rad/mm, 16 samples
+per turn: about 1M output vertices.
 Times (median of the repetitions) the first execution (resampling + eigen-analysis + carried
 arrays + curls) and re-executions after changing only Amplitude or RandomSeed (cached analysis).
 Runs the STDThread SMP backend (Debian's ParaView defaults to Sequential).
@@ -23,30 +26,54 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", required=True)
 parser.add_argument("--threads", type=int, default=2)
 parser.add_argument("--repetitions", type=int, default=7)
+parser.add_argument("--tensors", choices=("tracked", "random"), default="tracked")
+parser.add_argument("--step", type=float, default=0.3, help="mm; 1.0: every segment resampled x3")
 args, _ = parser.parse_known_args()
 simple.LoadPlugin(args.plugin, remote=False, ns=vars(simple))
 vtkSMPTools.SetBackend("STDThread")
 vtkSMPTools.Initialize(args.threads)
 
 rng = np.random.default_rng(42)
-fibers, tensors = [], []
-for _ in range(2000):
-    direction = rng.normal(size=3)
-    steps = []
-    for _ in range(500):
-        direction = direction / np.linalg.norm(direction)
-        steps.append(0.3 * direction)
-        direction = direction + 0.05 * rng.normal(size=3)
-    fibers.append(np.cumsum(steps, axis=0))
-q = rng.normal(size=(1000000, 4))
-q /= np.linalg.norm(q, axis=1)[:, None]
-w, x, y, z = q.T
-R = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
-              2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-              2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=1).reshape(-1, 3, 3)
+parts = int(np.ceil(args.step / (2 * np.pi / 16)))  # curl vertices per segment (h = 0.39 mm)
+count, length = 2000, 500 // parts + 1 if parts > 1 else 500
+# Random-walk fibers: every step turns the direction by noise of 0.05 per component.
+directions = np.empty((count, length, 3))
+direction = rng.normal(size=(count, 3))
+for k in range(length):
+    direction /= np.linalg.norm(direction, axis=1)[:, None]
+    directions[:, k] = direction
+    direction = direction + 0.05 * rng.normal(size=(count, 3))
+fibers = list(np.cumsum(args.step * directions, axis=1))
 L = np.array([1.7e-3, 0.5e-3, 0.3e-3])
-T = np.einsum("nij,j,nkj->nik", R, L, R).reshape(-1, 9)
-data = curlfibers.polylines(fibers, {"Tensors": T, "S": rng.uniform(size=1000000)})
+if args.tensors == "random":
+    # A random frame at every vertex: the warm-started frame never applies (worst case).
+    q = rng.normal(size=(count * length, 4))
+    q /= np.linalg.norm(q, axis=1)[:, None]
+    w, x, y, z = q.T
+    R = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+                  2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                  2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+                 axis=1).reshape(-1, 3, 3)
+    T = np.einsum("nij,j,nkj->nik", R, L, R).reshape(-1, 9)
+else:
+    # As along tracked fibers: e1 along the step, e2 carried along and twisting 0.01 rad per
+    # step about e1, eigenvalues varying smoothly (as BenchSpiralCurl.cxx).
+    e2 = np.cross(directions[:, 0], rng.normal(size=(count, 3)))
+    E2 = np.empty_like(directions)
+    for k in range(length):
+        e1 = directions[:, k]
+        e2 = e2 - np.sum(e2 * e1, axis=1)[:, None] * e1
+        e2 /= np.linalg.norm(e2, axis=1)[:, None]
+        e2 = np.cos(0.01) * e2 + np.sin(0.01) * np.cross(e1, e2)
+        E2[:, k] = e2
+    E1 = directions
+    E3 = np.cross(E1, E2)
+    c = np.sin(0.05 * np.arange(length)[None, :] + rng.uniform(0, 2 * np.pi, size=(count, 1)))
+    l1, l2, l3 = 1.7e-3 + 1e-4 * c, 0.5e-3 + 0.5e-4 * c, 0.3e-3 - 0.5e-4 * c
+    T = (l1[..., None, None] * E1[..., :, None] * E1[..., None, :] +
+         l2[..., None, None] * E2[..., :, None] * E2[..., None, :] +
+         l3[..., None, None] * E3[..., :, None] * E3[..., None, :]).reshape(-1, 9)
+data = curlfibers.polylines(fibers, {"Tensors": T, "S": rng.uniform(size=count * length)})
 source = curlfibers.producer(data)
 curl = simple.DTISpiralCurl(Input=source, Tensors=["POINTS", "Tensors"])
 algorithm = curl.GetClientSideObject()
@@ -73,6 +100,7 @@ for r in range(args.repetitions):
     cached.append(timed(lambda: setattr(curl, "Amplitude", 1.0 + 0.1 * r), "cached"))
     cached.append(timed(lambda: setattr(curl, "RandomSeed", r), "cached"))
 vertices = algorithm.GetOutputDataObject(0).GetNumberOfPoints()
+print("%s tensors, %.2f mm steps, %d input vertices" % (args.tensors, args.step, count * length))
 print("| execution | threads | output vertices | median ms | median M vertices/s | "
       "median CPU ns / vertex (all threads) |")
 print("|---|---|---|---|---|---|")

@@ -111,6 +111,38 @@ check(labels.dtype == np.int32 and labels[parts] == 30 and labels[parts // 2] in
       "int array interpolated and rounded, type kept")
 check_close("carried tensors interpolated", point_array(out, "T"), np.tile(T[0], (len(s), 1)), 1e-18)
 
+# Dense fibers (no resampling): with points numbered fiber after fiber the output vertices are
+# the input points and the arrays pass unchanged; with the points referenced out of order (here
+# each fiber backwards, and the fibers swapped) every array must follow the output's order.
+from vtkmodules.util.numpy_support import numpy_to_vtkIdTypeArray  # noqa: E402
+from vtkmodules.vtkCommonDataModel import vtkCellArray  # noqa: E402
+
+xs = np.arange(0, 2, 0.1)
+dense = [np.stack([xs, np.full_like(xs, 1.0 * i), np.zeros_like(xs)], axis=1) for i in range(2)]
+count = 2 * len(xs)
+arrays = {"T": np.tile(tensor, (count, 1)), "S": np.arange(count, dtype=float),
+          "L": np.arange(count, dtype=np.int32) * 3, "B": (np.arange(count) % 251).astype(np.uint8)}
+data = curlfibers.polylines(dense, arrays)
+proxy, out = curl_of(data, RandomPhase=0)
+check(out.GetNumberOfPoints() == count, "dense fibers keep their vertices")
+for name, values in arrays.items():
+    carried = point_array(out, name)
+    check(carried.dtype == values.dtype and np.array_equal(carried.reshape(values.shape), values),
+          "dense, points in order: %s passed unchanged" % name)
+order = np.concatenate([np.arange(2 * len(xs) - 1, len(xs) - 1, -1), np.arange(len(xs) - 1, -1, -1)])
+lines = vtkCellArray()
+lines.SetData(numpy_to_vtkIdTypeArray(np.array([0, len(xs), count], dtype=np.int64), deep=1),
+              numpy_to_vtkIdTypeArray(order.astype(np.int64), deep=1))
+data.SetLines(lines)
+proxy, out = curl_of(data, RandomPhase=0)
+fiber = coordinates(out) - point_array(out, "Displacement")
+check_close("dense, points out of order: vertices follow the lines", fiber,
+            np.concatenate(dense)[order], 1e-15)
+for name, values in arrays.items():
+    carried = point_array(out, name)
+    check(carried.dtype == values.dtype and np.array_equal(carried.reshape(values.shape), values[order]),
+          "dense, points out of order: %s follows the vertices" % name)
+
 # One-point, two-point fibers, duplicate points, a NaN tensor, a zero tensor.
 fibers = [np.array([[1.0, 1, 1]]), np.array([[0, 0, 0], [0.2, 0, 0]]),
           np.array([[0, 2, 0], [0, 2, 0], [0.2, 2, 0], [0.2, 2, 0], [0.4, 2, 0]]),
