@@ -58,9 +58,15 @@ bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<do
   this->Origin = Vector3(origin[0], origin[1], origin[2]);
   this->IndexToWorldMatrix = m;
   this->WorldToIndexMatrix = m.inverse();
+  constexpr double slack = 1e-9; // relative, voxels: seeds on the boundary are inside
   for (int a = 0; a < 3; ++a)
   {
     this->CellDims[a] = std::max(dims[a] - 1, 1);
+    const double top = static_cast<double>(dims[a] - 1);
+    this->IndexTop[a] = top;
+    this->MaximumBase[a] = std::max(dims[a] - 2, 0);
+    this->IndexLower[a] = dims[a] == 1 ? -(0.5 + slack) : -slack * top;
+    this->IndexUpper[a] = dims[a] == 1 ? 0.5 + slack : top * (1.0 + slack);
   }
   this->Stride = { { dims[0] > 1 ? 1u : 0u, dims[1] > 1 ? static_cast<std::size_t>(dims[0]) : 0u,
     dims[2] > 1 ? static_cast<std::size_t>(dims[0]) * dims[1] : 0u } };

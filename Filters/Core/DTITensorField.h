@@ -87,14 +87,29 @@ public:
 
   /// Trilinear interpolation of the six components at world point x.
   inline SampleStatus Sample(const Vector3& x, double t[6]) const;
+  /// Sample at two points, their dependency chains interleaved (the same results as two calls).
+  inline void Sample2(const Vector3& xa, double ta[6], SampleStatus& sa, const Vector3& xb,
+    double tb[6], SampleStatus& sb) const;
 
 private:
+  struct Location
+  {
+    const double* p; ///< the cell's first corner
+    double f[3];     ///< fractions in the cell
+  };
+  inline SampleStatus Locate(const Vector3& x, Location& at) const;
+  inline void Interpolate(const Location& at, double t[6]) const;
+
   std::array<int, 3> Dims{ { 0, 0, 0 } };
   std::array<double, 3> Spacings{ { 1, 1, 1 } };
   Vector3 Origin = Vector3::Zero();
   Eigen::Matrix3d IndexToWorldMatrix = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d WorldToIndexMatrix = Eigen::Matrix3d::Identity();
   std::array<int, 3> CellDims{ { 0, 0, 0 } };
+  // Domain of Sample in index coordinates (see the header comment), per axis.
+  std::array<double, 3> IndexLower{ { 0, 0, 0 } }, IndexUpper{ { 0, 0, 0 } };
+  std::array<double, 3> IndexTop{ { 0, 0, 0 } }; ///< n - 1 (0 along one-voxel axes)
+  std::array<int, 3> MaximumBase{ { 0, 0, 0 } }; ///< n - 2 (0 along one-voxel axes)
   std::array<std::size_t, 3> Stride{ { 0, 0, 0 } }; ///< 0 along one-voxel axes
   std::vector<double> Tensors;
   std::vector<unsigned char> VoxelOk;
@@ -132,40 +147,32 @@ struct AnalyticTensorField
     t[5] = 0.5 * (d(0, 2) + d(2, 0));
     return SampleStatus::Ok;
   }
+
+  void Sample2(const Vector3& xa, double ta[6], SampleStatus& sa, const Vector3& xb,
+    double tb[6], SampleStatus& sb) const
+  {
+    sa = this->Sample(xa, ta);
+    sb = this->Sample(xb, tb);
+  }
 };
 
-inline SampleStatus TensorGrid::Sample(const Vector3& x, double t[6]) const
+inline SampleStatus TensorGrid::Locate(const Vector3& x, Location& at) const
 {
-  constexpr double slack = 1e-9;
+  // Per-axis bounds precomputed by SetGeometry (one code path: an axis with n = 1 has top 0,
+  // so its clamped coordinate, base and fraction are 0).
   const Vector3 ijk = this->WorldToIndexMatrix * (x - this->Origin);
   int base[3];
-  double f[3];
-  int nearest[3];
   for (int a = 0; a < 3; ++a)
   {
     const double u = ijk[a];
-    const int n = this->Dims[a];
-    if (n == 1)
-    {
-      if (!(std::abs(u) <= 0.5 + slack))
-      {
-        return SampleStatus::Outside;
-      }
-      base[a] = 0;
-      f[a] = 0.0;
-      nearest[a] = 0;
-      continue;
-    }
-    const double top = static_cast<double>(n - 1);
-    if (!(u >= -slack * top && u <= top * (1.0 + slack)))
+    if (!(u >= this->IndexLower[a] && u <= this->IndexUpper[a]))
     {
       return SampleStatus::Outside; // also NaN positions
     }
-    const double c = std::min(std::max(u, 0.0), top);
-    const int b = std::min(static_cast<int>(c), n - 2);
+    const double c = std::min(std::max(u, 0.0), this->IndexTop[a]);
+    const int b = std::min(static_cast<int>(c), this->MaximumBase[a]);
     base[a] = b;
-    f[a] = c - b;
-    nearest[a] = b + (f[a] >= 0.5 ? 1 : 0);
+    at.f[a] = c - b;
   }
   const std::size_t cell = static_cast<std::size_t>(base[0]) +
     static_cast<std::size_t>(this->CellDims[0]) *
@@ -175,13 +182,20 @@ inline SampleStatus TensorGrid::Sample(const Vector3& x, double t[6]) const
     return SampleStatus::Invalid;
   }
   if (!this->MaskValues.empty() &&
-    !this->MaskValues[this->VoxelId(nearest[0], nearest[1], nearest[2])])
+    !this->MaskValues[this->VoxelId(base[0] + (at.f[0] >= 0.5 ? 1 : 0),
+      base[1] + (at.f[1] >= 0.5 ? 1 : 0), base[2] + (at.f[2] >= 0.5 ? 1 : 0))])
   {
     return SampleStatus::OutsideMask;
   }
-  const double* p = this->Tensors.data() + 6 * this->VoxelId(base[0], base[1], base[2]);
+  at.p = this->Tensors.data() + 6 * this->VoxelId(base[0], base[1], base[2]);
+  return SampleStatus::Ok;
+}
+
+inline void TensorGrid::Interpolate(const Location& at, double t[6]) const
+{
+  const double* p = at.p;
   const std::size_t si = 6 * this->Stride[0], sj = 6 * this->Stride[1], sk = 6 * this->Stride[2];
-  const double fx = f[0], fy = f[1], fz = f[2];
+  const double fx = at.f[0], fy = at.f[1], fz = at.f[2];
   const double gx = 1.0 - fx, gy = 1.0 - fy, gz = 1.0 - fz;
   const double w000 = gx * gy * gz, w100 = fx * gy * gz, w010 = gx * fy * gz, w110 = fx * fy * gz;
   const double w001 = gx * gy * fz, w101 = fx * gy * fz, w011 = gx * fy * fz, w111 = fx * fy * fz;
@@ -195,9 +209,36 @@ inline SampleStatus TensorGrid::Sample(const Vector3& x, double t[6]) const
   const double* p111 = p + si + sj + sk;
   for (int c = 0; c < 6; ++c)
   {
-    t[c] = w000 * p000[c] + w100 * p100[c] + w010 * p010[c] + w110 * p110[c] + w001 * p001[c] +
-      w101 * p101[c] + w011 * p011[c] + w111 * p111[c];
+    // Summed as a tree: three dependent additions instead of seven on the critical path.
+    t[c] = ((w000 * p000[c] + w100 * p100[c]) + (w010 * p010[c] + w110 * p110[c])) +
+      ((w001 * p001[c] + w101 * p101[c]) + (w011 * p011[c] + w111 * p111[c]));
   }
-  return SampleStatus::Ok;
+}
+
+inline SampleStatus TensorGrid::Sample(const Vector3& x, double t[6]) const
+{
+  Location at;
+  const SampleStatus status = this->Locate(x, at);
+  if (status == SampleStatus::Ok)
+  {
+    this->Interpolate(at, t);
+  }
+  return status;
+}
+
+inline void TensorGrid::Sample2(const Vector3& xa, double ta[6], SampleStatus& sa,
+  const Vector3& xb, double tb[6], SampleStatus& sb) const
+{
+  Location a, b;
+  sa = this->Locate(xa, a);
+  sb = this->Locate(xb, b);
+  if (sa == SampleStatus::Ok)
+  {
+    this->Interpolate(a, ta);
+  }
+  if (sb == SampleStatus::Ok)
+  {
+    this->Interpolate(b, tb);
+  }
 }
 } // namespace dti

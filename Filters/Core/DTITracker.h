@@ -25,7 +25,13 @@
 //   fails its own tests, or a fiber shorter than MinimumLength or with fewer than 2 points,
 //   gives no fiber (and says why).
 // - Hot path: no heap allocation once the caller's buffer has grown, no virtual call (the
-//   field is a template parameter), e1 from ComputePrincipalDirection.
+//   field is a template parameter), e1 from ComputePrincipalDirection. The two halves of a
+//   fiber are traced together, one step of each at once, their stages interleaved statement
+//   by statement (TensorGrid::Sample2, ComputePrincipalDirections2): the halves are
+//   independent, so the processor overlaps their dependency chains (an evaluation is one long
+//   chain: interpolation, cubic, cross product, normalisation, next position); 1.5-1.8x the
+//   points per second of one half after the other. Each half does exactly the arithmetic it
+//   does alone, so the output is the same to the bit (Testing/Cxx/TestTrackingTogether.cxx).
 #pragma once
 
 #include "DTITensor.h"
@@ -36,6 +42,8 @@
 
 namespace dti
 {
+struct PrincipalDirection;
+
 enum class Integrator : int
 {
   Euler = 0,
@@ -76,7 +84,11 @@ struct TrackingParameters
   double stepSize = 0.5;         ///< mm (initial step of the adaptive method)
   double minimumStepSize = 0.01; ///< mm, adaptive method only
   double maximumStepSize = 2.0;  ///< mm, adaptive method only
-  double tolerance = 1e-4;       ///< mm: local error per step of the adaptive method
+  /// mm, adaptive method: the bound on every accepted step's local error estimate (5th- minus
+  /// embedded 4th-order solution). Local errors add up: a fiber's integration error is bounded
+  /// by the sum of its estimates (FiberResult::errorSum), at most steps x tolerance; the
+  /// interpolation error of a sampled field comes on top (docs/tracking-accuracy.md checks both).
+  double tolerance = 1e-4;
   AnisotropyMeasure measure = AnisotropyMeasure::FA;
   double threshold = 0.2;        ///< stop where the measure is below this
   double maximumAngle = 45.0;    ///< degrees, between successive directions
@@ -90,16 +102,24 @@ struct TrackingParameters
   bool recordFA = false;         ///< store the FA of every point
 };
 
-/// Points of many fibers, appended one after the other (reuse it: clear, keep capacity).
-struct FiberBuffer
+/// Per-point columns of fiber points.
+struct FiberColumns
 {
   std::vector<double> points;    ///< 3 per point, world mm
   std::vector<double> arcLength; ///< 1 per point, mm from the fiber's first point
   std::vector<double> tensors;   ///< 6 per point (XX YY ZZ XY YZ XZ), if recorded
   std::vector<double> fa;        ///< 1 per point, if recorded
   std::size_t PointCount() const { return this->arcLength.size(); }
-  void Clear();
   void Truncate(std::size_t pointCount);
+};
+
+/// Points of many fibers, appended one after the other (reuse it: clear, keep capacity).
+struct FiberBuffer : FiberColumns
+{
+  /// Internal: the forward half of the fiber being traced, while both halves are traced
+  /// together (see Tracker::Track).
+  FiberColumns forward;
+  void Clear();
 };
 
 struct FiberResult
@@ -131,9 +151,25 @@ private:
   struct Probe;
   struct Half;
   Termination Evaluate(const Vector3& x, const Vector3& reference, Probe& out) const;
-  void Record(const Vector3& x, double arc, const Probe& p, FiberBuffer& buffer) const;
-  Termination TraceHalf(const Vector3& seed, const Probe& seedProbe, double sign,
-    FiberBuffer& buffer, Half& half) const;
+  Termination Classify(const PrincipalDirection& pd, const Vector3& reference, Probe& out) const;
+  bool Evaluate2(const Vector3& xa, const Vector3& ra, Probe& a, const Vector3& xb,
+    const Vector3& rb, Probe& b) const;
+  bool FixedStep2(const Half& a, const Half& b, Vector3& x1a, Probe& na, Vector3& x1b,
+    Probe& nb) const;
+  void Record(const Vector3& x, double arc, const Probe& p, FiberColumns& out) const;
+  Termination TraceHalf(Half& half) const;
+  Termination Step(Half& half) const;
+  void Commit(Half& half, double step, double remaining, const Vector3& x1, const Probe& next) const;
+  bool FixedStep(const Half& half, Vector3& x1, Probe& next, Termination& failed) const;
+  Termination DormandPrince(const Half& half, double step, Vector3& x1, Probe& next,
+    double& error) const;
+  bool DormandPrince2(const Half& a, const Half& b, Vector3& x1a, Probe& na, double& ea,
+    Vector3& x1b, Probe& nb, double& eb) const;
+  bool Control(Half& half, double& step, double remaining, double error, bool canShrink,
+    bool& rejectedBefore) const;
+  Termination AdaptiveStep(Half& half, double step, int attempt, bool rejectedBefore,
+    double remaining) const;
+  void TraceHalvesTogether(Half& a, Half& b, Termination& endA, Termination& endB) const;
 
   const Field& F;
   TrackingParameters P;

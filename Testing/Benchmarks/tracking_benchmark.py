@@ -6,10 +6,13 @@ Usage (from the top of the tree, after building):
     /usr/bin/python3 Testing/Benchmarks/tracking_benchmark.py [--build build] [--repeat 5]
 Writes docs/tracking-accuracy.md (tables) and docs/tracking-accuracy.png (log-log plot).
 
-Field: the Circles phantom of issue 4 (64 x 64 x 8 voxels of 1 mm, eigenvalues 1.7, 0.3, 0.3
+Fields: the Circles phantom of issue 4 (64 x 64 x 8 voxels of 1 mm, eigenvalues 1.7, 0.3, 0.3
 e-3 mm^2/s, isotropic within 0.707 mm of the axis), 1000 seeds at radii 2-28 mm (z = 0,
 golden-angle azimuths), 60 mm each way, FA stop 0.1. Error: distance of every fiber point to
-the exact circle through its seed (mean and max over all points).
+the exact circle through its seed (mean and max over all points). And BenchTracking's ellipse
+field (curvature varying 64x along each fiber; closed form and on 0.25 / 1 mm grids), where the
+adaptive method is compared with every fixed step at equal error (mean distance per mm of fiber)
+by CPU time per mm, and its tolerance is checked against the achieved error of every fiber.
 """
 import argparse
 import csv
@@ -270,6 +273,52 @@ def main():
     write_report(rows, peers, check, a.repeat, a.peer_repeat)
 
 
+def cpu_per_mm(r):
+    """CPU seconds per mm of fiber (one thread: independent of what else ran)."""
+    return r["cpu_seconds"] / r["length_mm"]
+
+
+def adaptive_lines(rows, field):
+    """For each tolerance: the adaptive method's error (mean per mm of fiber, and max) and CPU
+    time per mm against the cheapest fixed step (any method) whose mean error per mm is at
+    least as small, on one thread."""
+    fixed = [r for r in rows if r["field"] == field and r["method"] != "rk45"
+             and int(r["threads"]) == 1]
+    lines = []
+    for r in [r for r in rows if r["field"] == field and r["method"] == "rk45"
+              and int(r["threads"]) == 1]:
+        rivals = [f for f in fixed if f["arc_mean_error_mm"] <= r["arc_mean_error_mm"]]
+        best = min(rivals, key=cpu_per_mm) if rivals else None
+        verdict = ("adaptive cheaper (%.2fx)" % (cpu_per_mm(best) / cpu_per_mm(r))
+                   if best is None or cpu_per_mm(r) < cpu_per_mm(best) else
+                   "fixed step cheaper (%.2fx)" % (cpu_per_mm(r) / cpu_per_mm(best)))
+        lines.append(
+            "- %s, adaptive rk45, tolerance %g mm: mean error %.2e mm per mm of fiber (max "
+            "%.2e) at %.2e CPU s/mm; the cheapest fixed step at least as accurate: %s: **%s**" % (
+                field, r["tolerance_mm"], r["arc_mean_error_mm"], r["max_error_mm"],
+                cpu_per_mm(r),
+                "%s %g mm (mean %.2e, max %.2e) at %.2e CPU s/mm" % (
+                    best["method"], best["step_mm"], best["arc_mean_error_mm"],
+                    best["max_error_mm"], cpu_per_mm(best)) if best else "none",
+                "adaptive cheaper (no fixed step in the sweep is as accurate)"
+                if best is None else verdict))
+    return lines
+
+
+def tolerance_lines(rows, field):
+    """The stated bound, checked: every fiber's largest distance to its exact curve against
+    the sum of its accepted steps' error estimates, and against steps x tolerance."""
+    lines = []
+    for r in [r for r in rows if r["field"] == field and r["method"] == "rk45"
+              and int(r["threads"]) == 1]:
+        lines.append("| %g | %d | %d | %.2e | %.2e | %.1f%% | %.1f%% |" % (
+            r["tolerance_mm"], r["steps"], r["rejected_steps"], r["arc_mean_error_mm"],
+            r["max_error_mm"], 100 * r["within_estimate"], 100 * r["within_steps_tolerance"]))
+    return "\n".join(["| tolerance (mm) | accepted steps | rejected steps | mean error per mm "
+                      "(mm) | max error (mm) | fibers within their summed estimates | fibers "
+                      "within steps x tolerance |", "|---|---|---|---|---|---|---|"] + lines)
+
+
 def targets(rows, peers):
     """The issue's speed target, from this run: step 0.5 mm, ours on 2 threads."""
     def find(sel, method, threads=None):
@@ -302,6 +351,17 @@ def targets(rows, peers):
                 peer_threads * peer["points_per_cpu_s"], cpu, factor,
                 "met" if wall >= factor and accurate else "not met",
                 "met" if cpu >= factor and accurate else "not met"))
+    one = find(rows, "rk4", 1)
+    teem = find(peers, "teem-rk4")
+    if one and teem:
+        lines.append("- for reference, ours rk4 on **1** thread against teem-rk4 (1 thread), 0.5 mm: "
+                     "wall clock %.3g against %.3g points/s: %.1fx; per CPU s %.3g against %.3g: "
+                     "%.1fx (the 2-thread wall rate above is bounded by what the loaded machine "
+                     "gave the run, not by the second thread)" % (
+                         one["points_per_s"], teem["points_per_s"],
+                         one["points_per_s"] / teem["points_per_s"], one["points_per_cpu_s"],
+                         teem["points_per_cpu_s"],
+                         one["points_per_cpu_s"] / teem["points_per_cpu_s"]))
     fact = find(peers, "mrtrix-fact")
     if us and fact:
         lines.append("- against MRtrix3 FACT (%.3g points/s, mean error %.2e mm): ours rk4 is "
@@ -309,24 +369,7 @@ def targets(rows, peers):
                          fact["points_per_s"], fact["mean_error_mm"],
                          us["points_per_s"] / fact["points_per_s"],
                          fact["mean_error_mm"] / us["mean_error_mm"]))
-    # Adaptive method: for each tolerance, is it cheaper per mm than every fixed step that is
-    # at least as accurate (mean error), on the same thread count?
-    def per_mm(r):
-        return r["seconds"] / (120.0 * r["fibers"])
-    fixed = [r for r in rows if r["field"] == "grid1mm" and r["method"] != "rk45"
-             and int(r["threads"]) == 2]
-    for r in [r for r in rows if r["field"] == "grid1mm" and r["method"] == "rk45"
-              and int(r["threads"]) == 2]:
-        rivals = [f for f in fixed if f["mean_error_mm"] <= r["mean_error_mm"]]
-        best = min(rivals, key=per_mm) if rivals else None
-        lines.append(
-            "- adaptive rk45, tolerance %g mm: mean error %.2e mm at %.2e s/mm; the cheapest "
-            "fixed step at least as accurate: %s: **%s**" % (
-                r["tolerance_mm"], r["mean_error_mm"], per_mm(r),
-                "%s %g mm at %.2e s/mm" % (best["method"], best["step_mm"], per_mm(best))
-                if best else "none",
-                "adaptive cheaper" if (best is None or per_mm(r) < per_mm(best))
-                else "fixed step cheaper"))
+    lines += adaptive_lines(rows, "grid1mm")
     return "\n".join(lines)
 
 
@@ -346,6 +389,8 @@ def write_report(rows, peers, check, repeat=5, peer_repeat=3):
     def mm_of(r):
         # Ours and Teem: every seed gives one fiber of 2 x 60 mm here (no stop on this field).
         # MRtrix3: the millimetres its timed points stand for (points minus the baseline's).
+        if "length_mm" in r:
+            return r["length_mm"]
         return r["mm"] if "mm" in r else 120.0 * (r.get("fibers") or r.get("lines"))
 
     def per_mm(r):
@@ -353,7 +398,7 @@ def write_report(rows, peers, check, repeat=5, peer_repeat=3):
 
     date = time.strftime("%Y-%m-%d %H:%M %Z")
     timed = [r for r in rows if r["field"] == "grid1mm"]
-    fig, ax = plt.subplots(figsize=(8, 6))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(15, 6))
     styles = {"euler": ("o-", "C0"), "rk2": ("s-", "C1"), "rk4": ("^-", "C2"),
               "rk45": ("D-", "C3")}
     for method, (style, colour) in styles.items():
@@ -378,27 +423,42 @@ def write_report(rows, peers, check, repeat=5, peer_repeat=3):
     floor = [r for r in rows if r["field"] == "grid1mm" and r["method"] == "rk4" and r["step_mm"] == 0.125]
     if floor:
         ax.axhline(floor[0]["mean_error_mm"], color="k", lw=0.5, ls=":")
-    ax.set_xlabel("run time per mm of fiber (s/mm)")
+    ax.set_xlabel("run time per mm of fiber (s/mm, wall clock)")
     ax.set_ylabel("mean distance to the exact circle (mm)")
-    ax.set_title("Circles phantom 64x64x8 @ 1 mm, 1000 seeds, 60 mm each way (%s)" % date[:10])
+    ax.set_title("Circles 64x64x8 @ 1 mm, 1000 seeds, 60 mm each way (%s)" % date[:10])
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
+    for field, alpha in (("ellipse-analytic", 1.0), ("ellipse-grid0.25mm", 0.6),
+                         ("ellipse-grid1mm", 0.3)):
+        for method, (style, colour) in styles.items():
+            sel = [r for r in rows if r["field"] == field and r["method"] == method]
+            if sel:
+                ax2.loglog([cpu_per_mm(r) for r in sel],
+                           [max(r["arc_mean_error_mm"], 1e-12) for r in sel], style,
+                           color=colour, alpha=alpha, label="%s %s" % (method, field))
+    ax2.set_xlabel("CPU time per mm of fiber (s/mm, 1 thread)")
+    ax2.set_ylabel("mean distance to the exact ellipse per mm of fiber (mm)")
+    ax2.set_title("Ellipses (curvature varies 64x along each fiber), 1000 seeds, 60 mm each way")
+    ax2.grid(True, which="both", alpha=0.3)
+    ax2.legend(fontsize=6, ncol=3)
     fig.tight_layout()
     fig.savefig(os.path.join(docs, "tracking-accuracy.png"), dpi=110)
 
     def table(sel, with_threads=True):
-        lines = ["| field | method | step (mm) | tolerance (mm) | threads | points | points/s | points per CPU s | s per mm of fiber | mean error (mm) | max error (mm) |",
-                 "|---|---|---|---|---|---|---|---|---|---|---|"]
+        lines = ["| field | method | step (mm) | tolerance (mm) | threads | points | points/s | points per CPU s | s per mm of fiber | mean error (mm) | max error (mm) | mean error per mm of fiber (mm) | rejected steps |",
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in sel:
             mm = mm_of(r)
-            lines.append("| %s | %s | %g | %s | %s | %d | %.3g | %.3g | %s | %.2e | %.2e |" % (
+            lines.append("| %s | %s | %g | %s | %s | %d | %.3g | %.3g | %s | %.2e | %.2e | %s | %s |" % (
                 r["field"], r["method"], r["step_mm"],
                 "%g" % r["tolerance_mm"] if r.get("tolerance_mm") else "",
                 int(r["threads"]) if r.get("threads") else "", r["points"],
                 r["points_per_s"] if r.get("points_per_s") else float("nan"),
                 r["points_per_cpu_s"] if r.get("points_per_cpu_s") else float("nan"),
                 "%.2e" % (r["seconds"] / mm) if mm and r.get("seconds") else "",
-                r["mean_error_mm"], r["max_error_mm"]))
+                r["mean_error_mm"], r["max_error_mm"],
+                "%.2e" % r["arc_mean_error_mm"] if "arc_mean_error_mm" in r else "",
+                "%d" % r["rejected_steps"] if r.get("method") == "rk45" else ""))
         return "\n".join(lines)
 
     with open(os.path.join(docs, "tracking-accuracy.md"), "w") as f:
@@ -413,7 +473,15 @@ def write_report(rows, peers, check, repeat=5, peer_repeat=3):
                               annulus=annulus_seeds(),
                               load="%.1f" % os.getloadavg()[0],
                               check=check_table, timed=table(timed), peers=table(peers),
-                              accuracy=table([r for r in rows if r["field"] != "grid1mm"])))
+                              accuracy=table([r for r in rows if r["field"] != "grid1mm"
+                                              and not r["field"].startswith("ellipse")]),
+                              ellipse=table([r for r in rows if r["field"].startswith("ellipse")]),
+                              ellipse_targets="\n".join(
+                                  adaptive_lines(rows, "ellipse-analytic") +
+                                  adaptive_lines(rows, "ellipse-grid0.25mm") +
+                                  adaptive_lines(rows, "ellipse-grid1mm")),
+                              tolerance_analytic=tolerance_lines(rows, "ellipse-analytic"),
+                              tolerance_grid=tolerance_lines(rows, "ellipse-grid0.25mm")))
 
 
 REPORT = """# Fiber tracking: error against run time
@@ -435,9 +503,16 @@ Wall-clock rates cannot show what the second thread buys while the machine is ov
 in the table below ours on 2 threads gives between 1x and 2x the 1-thread wall rate,
 depending on what else ran at that moment, with the same total CPU time (the threads do not
 cost each other CPU time). The CPU-normalised factor assumes that 2 threads on 2 free cores
-give 2x one thread's points per CPU s; that could not be measured here. The adaptive-method
-target (a stated error for less time per mm than any fixed step) is the list of rk45 lines
-above: for each tolerance, the mean error it gave and the cheapest fixed step that did as well.
+give 2x one thread's points per CPU s; that could not be measured here.
+
+The rk45 lines above compare, for each tolerance, the adaptive method's error with the cheapest
+fixed step (any method, any step of the sweep) that is at least as accurate, by CPU time per mm
+of fiber on one thread. The error compared is the **mean distance per mm of fiber** (each point
+weighted by the arc length it stands for): the plain mean over points, which the peer tables
+use, over-weights the short steps an adaptive method takes where the field bends (and, on a
+grid, where the interpolation error is largest) and so penalises it for taking them. On the
+circles (constant curvature, the ideal case for a fixed step) a fixed step wins; the field
+with curvature varying along the fiber is in [the section on the adaptive method](#adaptive).
 
 ## Workload (issue 4)
 
@@ -449,7 +524,10 @@ circle through its seed, mean and max over all points (241 000 points at step 0.
 - **Ours**: `build/bin/BenchTracking` (`Testing/Cxx/BenchTracking.cxx`): the core tracker
   (`Filters/Core/DTITracker.h`), the same code as the DTI Fiber Tracking filter, timed in the
   process around the tracking loop (positions only, as the peers output). Threads:
-  `std::thread`, seeds dealt round-robin, one cache-line-aligned buffer per thread.
+  `std::thread`, seeds dealt round-robin, one cache-line-aligned buffer per thread. Within a
+  thread the two halves of each fiber are traced together, one step of each at once, so that
+  the processor overlaps their two dependency chains; the output is the same to the bit as
+  tracing them one after the other (`Testing/Cxx/TestTrackingTogether.cxx`).
 - **Teem** `teem-tend fiber -k tent -n euler|midpoint|rk4 -step h -stop aniso:fa,0.1 len:60`,
   world-space seeds and output (`-wsp -ap`), the same tensors written as a
   `3D-masked-symmetric-matrix` NRRD. Time: the whole run minus a one-seed run (start-up, reading
@@ -515,6 +593,59 @@ circle through its seed, mean and max over all points (241 000 points at step 0.
 ## Peers: Teem, MRtrix3, DIPY (same field, seeds and steps)
 
 {peers}
+
+## <a name="adaptive"></a>The adaptive method: what the tolerance bounds, and a field where it pays
+
+**What the tolerance bounds.** `Tolerance` bounds the *local* error estimate of every accepted
+step: the distance between the Dormand-Prince 5th-order solution (the one the fiber follows:
+local extrapolation) and its embedded 4th-order solution, in mm. A step whose estimate is above
+the tolerance is retried shorter (PI step-size controller of DOPRI5, Hairer, Norsett & Wanner:
+safety 0.9, shrink at most 5x, grow at most 10x, no growth right after a rejection). Local
+errors add up along a fiber (in these fields nearby fibers neither converge nor diverge much),
+so the stated bound for the **global** error of a fiber is the sum of its accepted steps'
+estimates, at most steps x tolerance; the 5th-order solution is usually well inside it. It
+bounds the *integration* error only: the interpolation error of a sampled field (the grid's
+distance from the exact field) comes on top and does not shrink with the tolerance. The tables
+below check the statement on every fiber: its largest distance to its exact curve against its
+summed estimates and against steps x tolerance.
+
+**The field: ellipses.** Fibers are the ellipses x^2 + (4 y)^2 = A^2 in planes z = const
+(e1 = (-16 y, x, 0) normalised, eigenvalues (1.7, 0.3, 0.3) e-3 mm^2/s), so the curvature
+along one fiber varies 64x: radius of curvature A / 16 at the ends of the major axis (1.0 -
+1.75 mm, tight bends) and 4 A on the flat sides (64 - 112 mm, nearly straight). 1000 seeds with
+A = 16 - 28 mm at golden-angle eccentric anomalies, z = 0, 60 mm each way (every fiber passes
+at least one tight bend), FA stop 0.1, no angle stop, step limits 0.001 - 4 mm. Error: the
+distance of every fiber point to its exact ellipse (foot point by Newton's method). Three
+versions: the closed-form field (`ellipse-analytic`: no interpolation, the integration error
+alone), and the field sampled on grids of 0.25 mm and 1 mm (box x in [-31.5, 31.5], y in
+[-9.5, 9.5], z in [-3.5, 3.5] mm). Timed on one thread (CPU seconds: the median of {repeat}
+runs), the fixed steps down to 1/16 mm. The formula lives in `BenchTracking.cxx`
+(`EllipseTensor`), not in the phantom source: it is a benchmark field.
+
+Adaptive against fixed steps, per field (error = mean distance per mm of fiber; the fixed steps
+of all three methods, 2 to 1/16 mm, are the rivals). On the grids no integration converges
+below the grid field's own distance from the ellipses (the rk4 rows at the finest steps), and a
+coarse fixed step's integration error can partly cancel that interpolation error (rk2 at 0.5 mm
+on the 0.25 mm grid lies closer to the exact ellipses than the converged solution does), which
+counts as "at least as accurate" here:
+
+{ellipse_targets}
+
+Tolerance check on the closed-form field (integration error only):
+
+{tolerance_analytic}
+
+The same on the 0.25 mm grid, where the interpolation error (the trilinear field's own
+distance from the ellipses: its floor is the fixed steps' error at 1/16 mm) is not bounded by
+the tolerance and the estimate is no bound for the distance to the exact curve; the field is
+also only continuous across cell faces (its derivatives jump), which the embedded estimate sees
+as error, so tight tolerances reject many steps there:
+
+{tolerance_grid}
+
+All ellipse rows (1 thread; "s per mm" is wall clock, the comparisons above use CPU time):
+
+{ellipse}
 
 ## Interpolation against integration error (ours, 1 thread, not timed)
 
