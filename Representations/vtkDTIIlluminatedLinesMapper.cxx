@@ -379,15 +379,14 @@ void vtkDTIIlluminatedLinesMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* 
   }
   else if (this->ShadowMap->GetSize() > 0)
   {
-    // Shadows were switched off: give the map's memory back (up to 12 bytes per texel).
+    // Shadows were switched off: give the map's memory back (12 bytes per texel).
     this->ShadowMap->ReleaseGraphicsResources(ren->GetRenderWindow());
     this->ShadowMapValid = false;
   }
   this->Superclass::RenderPieceStart(ren, actor);
   if (this->ShadowsDrawn)
   {
-    this->ShadowMap->GetIdTexture()->Activate();
-    this->ShadowMap->GetDepthTexture()->Activate();
+    this->ShadowMap->GetIdTexture()->Activate(); // the depth attachment is not read here
   }
 }
 
@@ -396,7 +395,6 @@ void vtkDTIIlluminatedLinesMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor*
   if (this->ShadowsDrawn)
   {
     this->ShadowMap->GetIdTexture()->Deactivate();
-    this->ShadowMap->GetDepthTexture()->Deactivate();
   }
   this->Superclass::RenderPieceFinish(ren, actor);
 }
@@ -638,7 +636,6 @@ void vtkDTIIlluminatedLinesMapper::SetCameraShaderParameters(
   {
     program->SetUniformMatrix4x4("dtiMCLightMatrix", this->ModelToLight);
     program->SetUniformi("dtiShadowIds", this->ShadowMap->GetIdTexture()->GetTextureUnit());
-    program->SetUniformi("dtiShadowDepth", this->ShadowMap->GetDepthTexture()->GetTextureUnit());
     program->SetUniformf("dtiShadowMapSize", static_cast<float>(this->ShadowMap->GetSize()));
     program->SetUniformf("dtiShadowStrength", static_cast<float>(this->ShadowStrength));
     program->SetUniformf("dtiSelfReach", this->SelfReach);

@@ -6,10 +6,11 @@
  * Private helper of vtkDTIIlluminatedLinesMapper. The light is directional: the map is an
  * orthographic view along the light direction fitted to the bounding sphere of the data, so
  * its resolution changes the shadows' sharpness, never their position. Colour attachment:
- * GL_RG32UI (exact integers, far beyond the 2^24 that a float encoding could hold). Depth
- * attachment: GL_DEPTH_COMPONENT32F, used for the depth test of this pass and, in the main pass,
- * only to tell whether the line stored at a texel is in front of the fragment or behind it (the
- * ids alone decide self-shadowing, so no depth bias is involved).
+ * GL_RG32UI (exact integers, far beyond the 2^24 that a float encoding could hold): R = fiber
+ * id + 1, G = (segment id mod 2^16) << 16 | depth along the light in 16 bits, so that the main
+ * pass learns whose line is nearest the light and whether it is in front from one 8-byte read
+ * (the ids alone decide self-shadowing, so no depth bias is involved). Depth attachment:
+ * GL_DEPTH_COMPONENT32F, for the depth test of this pass only.
  */
 #pragma once
 

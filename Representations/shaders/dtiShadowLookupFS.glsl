@@ -1,6 +1,7 @@
 // Id shadow map lookup (Peeters et al. 2006, section 4.2), declarations of the main pass.
-uniform usampler2D dtiShadowIds;   // (fiber id + 1, segment id) of the line nearest the light
-uniform sampler2D dtiShadowDepth;  // its depth along the light, to order casters only
+// Per texel, the line nearest the light: (fiber id + 1, (segment id mod 2^16) << 16 | depth16),
+// its depth along the light in 16 bits only to order casters (dtiShadowMapFS.glsl).
+uniform usampler2D dtiShadowIds;
 uniform float dtiShadowMapSize;    // texels per side
 uniform float dtiShadowStrength;   // 0: no darkening, 1: only ambient light in shadow
 // World distance within which the fragment's own fiber counts as itself: half the shadow line
@@ -25,14 +26,17 @@ float dtiOccluded(ivec2 texel, uint selfWindow, float depth)
   }
   if (stored.x == dtiIdsVSOutput.x)
   {
-    uint d = stored.y > dtiIdsVSOutput.y ? stored.y - dtiIdsVSOutput.y
-                                         : dtiIdsVSOutput.y - stored.y;
+    // Segment ids compare modulo 2^16 (the window is at most 2^15): only a fiber that comes
+    // back over itself exactly a multiple of 65536 segments later would be taken for itself.
+    uint d = ((stored.y >> 16u) - dtiIdsVSOutput.y) & 0xffffu;
+    d = min(d, 65536u - d);
     if (d <= selfWindow)
     {
       return 0.0;
     }
   }
-  return texelFetch(dtiShadowDepth, texel, 0).r < depth ? 1.0 : 0.0;
+  uint own16 = uint(clamp(depth, 0.0, 1.0) * 65535.0 + 0.5);
+  return (stored.y & 0xffffu) < own16 ? 1.0 : 0.0;
 }
 
 // Fraction of the light blocked at this fragment: the occlusion of the 4 texels around its
@@ -42,11 +46,20 @@ float dtiOccluded(ivec2 texel, uint selfWindow, float depth)
 float dtiShadowFraction(float sinLT)
 {
   float reach = dtiSelfReach / (max(dtiSegmentLength, 1e-30) * max(sinLT, 0.02));
-  uint selfWindow = uint(min(1.0 + ceil(reach), 65536.0));
+  uint selfWindow = uint(min(1.0 + ceil(reach), 32768.0));
   vec2 t = dtiLightCoordVSOutput.xy * dtiShadowMapSize - 0.5;
+  float depth = dtiLightCoordVSOutput.z;
+  // Where one screen pixel spans a texel of the map or more, the 4-tap filter smooths below the
+  // pixel's own size: the nearest texel alone draws the same shadow (its place still exact, its
+  // edge as sharp as the pixels allow) for a quarter of the texture reads, which is most of the
+  // shadows' cost on a software rasterizer. Finer than that, the filter keeps edges smooth.
+  vec2 footprint = fwidth(t);
+  if (min(footprint.x, footprint.y) >= 1.0)
+  {
+    return dtiOccluded(ivec2(floor(t + 0.5)), selfWindow, depth);
+  }
   ivec2 base = ivec2(floor(t));
   vec2 w = t - floor(t);
-  float depth = dtiLightCoordVSOutput.z;
   float o00 = dtiOccluded(base, selfWindow, depth);
   float o10 = dtiOccluded(base + ivec2(1, 0), selfWindow, depth);
   float o01 = dtiOccluded(base + ivec2(0, 1), selfWindow, depth);
