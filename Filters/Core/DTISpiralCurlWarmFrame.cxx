@@ -18,6 +18,8 @@
 // eigenvalue errors ~rho^3 g, i.e. at the rounding level of the products themselves.
 #include "DTISpiralCurlWarmFrame.h"
 
+#include "DTIFloatBits.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -31,59 +33,10 @@ namespace curl
 {
 namespace
 {
-// Exact power-of-two scaling, as DTIEigenSystem.cxx does it (kept in step with it: the warm and
-// the full analysis must see the same scaled tensor for the same scale invariance).
-inline double PowerOfTwo(int e)
-{
-  const std::uint64_t bits = static_cast<std::uint64_t>(e + 1023) << 52;
-  double r;
-  std::memcpy(&r, &bits, sizeof r);
-  return r;
-}
-
-inline double ScaleByPowerOfTwo(double x, int e)
-{
-  if (e >= -1000 && e <= 1000)
-  {
-    return x * PowerOfTwo(e);
-  }
-  return std::ldexp(x, e);
-}
-
-inline int ExponentOf(double m)
-{
-  std::uint64_t bits;
-  std::memcpy(&bits, &m, sizeof bits);
-  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
-  if (biased != 0)
-  {
-    return biased - 1022;
-  }
-  int e = 0;
-  std::frexp(m, &e);
-  return e;
-}
-
-inline bool FiniteBits(double x)
-{
-  std::uint64_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  return (bits & 0x7ff0000000000000ULL) != 0x7ff0000000000000ULL;
-}
-
-// DTIEigenSystem.h's sign convention: the component of largest magnitude (the first on ties)
-// is positive.
-inline void ApplySignConvention(Vector3& v)
-{
-  double c = v[0];
-  double best = std::abs(v[0]);
-  const double a1 = std::abs(v[1]);
-  c = a1 > best ? v[1] : c;
-  best = a1 > best ? a1 : best;
-  c = std::abs(v[2]) > best ? v[2] : c;
-  v *= std::copysign(1.0, c);
-}
-
+using bits::ApplySignConvention;
+using bits::ExponentOf;
+using bits::FiniteBits;
+using bits::ScaleByPowerOfTwo;
 inline void Remember(const Tensor& d, const EigenSystem& es, WarmFrame& warm)
 {
   if (!warm.remember)
