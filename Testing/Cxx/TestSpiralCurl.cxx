@@ -2,6 +2,7 @@
 // offset formula, phases, resampling, frame continuity, amplitude mappings, degenerate input.
 #include "DTIEigenSystem.h"
 #include "DTISpiralCurl.h"
+#include "SpiralCurlTestUtilities.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -13,69 +14,8 @@
 
 namespace
 {
-using dti::Tensor;
-using dti::Vector3;
-namespace curl = dti::curl;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-Tensor FromFrame(const Vector3& e1, const Vector3& e2, const Vector3& l)
-{
-  const Vector3 e3 = e1.cross(e2);
-  return l[0] * e1 * e1.transpose() + l[1] * e2 * e2.transpose() + l[2] * e3 * e3.transpose();
-}
-
-Tensor Diagonal(double a, double b, double c)
-{
-  return Vector3(a, b, c).asDiagonal();
-}
-
-// The curl of one fiber, with every output.
-struct Curl
-{
-  std::vector<Vector3> curl, displacement;
-  std::vector<curl::Source> source;
-};
-
-Curl CurlOf(const curl::Parameters& p, const std::vector<Vector3>& points,
-  const std::vector<Tensor>& tensors, std::uint64_t fiber = 0)
-{
-  const auto n = static_cast<std::int64_t>(points.size());
-  const std::int64_t m = curl::ResampledCount(points.data(), n, curl::MaximumSegmentLength(p));
-  Curl c;
-  c.curl.resize(m);
-  c.displacement.resize(m);
-  c.source.resize(m);
-  curl::Workspace workspace;
-  curl::FiberCurl(p, fiber, points.data(), tensors.data(), n, workspace,
-    { c.curl[0].data(), c.displacement[0].data(), c.source.data() });
-  return c;
-}
-
-std::vector<Vector3> Line(int n, double step, const Vector3& direction = Vector3::UnitX())
-{
-  std::vector<Vector3> points;
-  for (int i = 0; i < n; ++i)
-    points.push_back(i * step * direction);
-  return points;
-}
-
-curl::Parameters Fixed(double amplitude = 2.0, double frequency = 1.0)
-{
-  curl::Parameters p;
-  p.amplitude = amplitude;
-  p.frequency = frequency;
-  p.randomPhase = false;
-  return p;
-}
-
-double MaxJump(const std::vector<Vector3>& v)
-{
-  double jump = 0.0;
-  for (std::size_t i = 1; i < v.size(); ++i)
-    jump = std::max(jump, (v[i] - v[i - 1]).norm());
-  return jump;
-}
+using namespace dti_test; // Tensor, Vector3, curl, kPi, kNaN, Diagonal, FromFrame, Curl, CurlOf,
+                          // Line, Fixed, MaxJump
 } // namespace
 
 // Eq. 11 along a straight fiber with distinct eigenvalues: e2 = y, e3 = z (solver convention).
