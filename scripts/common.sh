@@ -51,7 +51,11 @@ dti_with_display() {
   else
     # -n: start the search for a free display at a number drawn from our pid, so that two runs
     # starting together (xvfb-run's default is 99 for everyone) do not race for the same one.
-    xvfb-run -a -n $(( $$ % 800 + 100 )) -s "-screen 0 1280x1024x24" "$@"
+    # -noreset: by default Xvfb resets whenever its last client disconnects, and a client that
+    # connects during that reset is refused ("bad X server connection" in XOpenDisplay). Two
+    # concurrent loops of 40 pvpython starts (2026-12-13): 6 and 4 or more of 80 failed in two
+    # runs by default, 0 of 80 in each of two runs with -noreset.
+    xvfb-run -a -n $(( $$ % 800 + 100 )) -s "-screen 0 1280x1024x24 -noreset" "$@"
   fi
 }
 

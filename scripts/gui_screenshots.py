@@ -97,7 +97,7 @@ def main():
 
     display = f":{os.getpid() % 800 + 100}"
     xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", args.screen + "x24", "-fbdir", work,
-                             "-nolisten", "tcp"], stderr=subprocess.DEVNULL)
+                             "-nolisten", "tcp", "-noreset"], stderr=subprocess.DEVNULL)
     time.sleep(2)
     env = dict(os.environ, DISPLAY=display)
     gui = subprocess.Popen(["paraview", "--dr", "--plugin-search-paths=" + os.path.dirname(plugin),

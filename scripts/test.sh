@@ -5,8 +5,8 @@
 dti_install_dependencies
 dti_build
 cd "$DTI_BUILD"
-# --repeat until-pass:3: on this Debian/Xvfb/llvmpipe stack about 1 in 20 pvpython or paraview
-# starts fails in XOpenDisplay ("bad X server connection", reproduced with a two-line script that
-# only opens a render view), before any plugin code runs. A test that really fails fails all
-# three times; the retries are listed in the output.
-dti_with_display ctest --output-on-failure -j "$(nproc)" --repeat until-pass:3 "$@"
+# --repeat until-pass:2: a guard against infrastructure failures before any plugin code runs.
+# The one seen here ("bad X server connection": Xvfb resetting when its last client left, while
+# the next test connected) is fixed by -noreset in dti_with_display; a test that really fails
+# fails both times, and a retry shows in the output.
+dti_with_display ctest --output-on-failure -j "$(nproc)" --repeat until-pass:2 "$@"
