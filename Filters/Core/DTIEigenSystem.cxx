@@ -103,14 +103,7 @@ EigenSystem ComputeEigenSystem(const Tensor& d, EigenSolver solver)
   }
 
   // Largest |entry| of the upper triangle (the only part that is used).
-  const double xx = d(0, 0), xy = d(0, 1), xz = d(0, 2);
-  const double yy = d(1, 1), yz = d(1, 2), zz = d(2, 2);
-  double m = std::abs(xx);
-  m = std::max(m, std::abs(xy));
-  m = std::max(m, std::abs(xz));
-  m = std::max(m, std::abs(yy));
-  m = std::max(m, std::abs(yz));
-  m = std::max(m, std::abs(zz));
+  const double m = bits::MaxAbsUpperTriangle(d);
   if (m == 0.0)
   {
     out.status = EigenStatus::Zero;
@@ -118,13 +111,7 @@ EigenSystem ComputeEigenSystem(const Tensor& d, EigenSolver solver)
   }
 
   const int e = ExponentOf(m);
-  Matrix3 a;
-  a(0, 0) = ScaleByPowerOfTwo(xx, -e);
-  a(1, 1) = ScaleByPowerOfTwo(yy, -e);
-  a(2, 2) = ScaleByPowerOfTwo(zz, -e);
-  a(0, 1) = a(1, 0) = ScaleByPowerOfTwo(xy, -e);
-  a(0, 2) = a(2, 0) = ScaleByPowerOfTwo(xz, -e);
-  a(1, 2) = a(2, 1) = ScaleByPowerOfTwo(yz, -e);
+  const Matrix3 a = bits::ScaledSymmetric(d, e);
 
   Vector3 ascending;
   Matrix3 q;

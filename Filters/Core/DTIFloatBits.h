@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -69,6 +70,33 @@ inline void ApplySignConvention(Vector3& v)
   best = a1 > best ? a1 : best;
   c = std::abs(v[2]) > best ? v[2] : c;
   v *= std::copysign(1.0, c); // c != 0 for a unit vector
+}
+// Largest |entry| of the upper triangle of the 3x3 matrix d (the part the analysis uses).
+template <typename Matrix>
+inline double MaxAbsUpperTriangle(const Matrix& d)
+{
+  double m = std::abs(d(0, 0));
+  m = std::max(m, std::abs(d(0, 1)));
+  m = std::max(m, std::abs(d(0, 2)));
+  m = std::max(m, std::abs(d(1, 1)));
+  m = std::max(m, std::abs(d(1, 2)));
+  m = std::max(m, std::abs(d(2, 2)));
+  return m;
+}
+
+// The upper triangle of d mirrored into a symmetric matrix and multiplied by 2^-e (exact
+// whenever the results are normal numbers).
+template <typename Matrix>
+inline Eigen::Matrix3d ScaledSymmetric(const Matrix& d, int e)
+{
+  Eigen::Matrix3d s;
+  s(0, 0) = ScaleByPowerOfTwo(d(0, 0), -e);
+  s(1, 1) = ScaleByPowerOfTwo(d(1, 1), -e);
+  s(2, 2) = ScaleByPowerOfTwo(d(2, 2), -e);
+  s(0, 1) = s(1, 0) = ScaleByPowerOfTwo(d(0, 1), -e);
+  s(0, 2) = s(2, 0) = ScaleByPowerOfTwo(d(0, 2), -e);
+  s(1, 2) = s(2, 1) = ScaleByPowerOfTwo(d(1, 2), -e);
+  return s;
 }
 } // namespace bits
 } // namespace dti

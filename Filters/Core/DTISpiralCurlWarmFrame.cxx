@@ -93,25 +93,13 @@ inline bool ScaledTensor(const Tensor& d, Eigen::Matrix3d& s, int& e)
   {
     nonFinite |= static_cast<std::uint64_t>(!FiniteBits(d.data()[i]));
   }
-  const double xx = d(0, 0), xy = d(0, 1), xz = d(0, 2);
-  const double yy = d(1, 1), yz = d(1, 2), zz = d(2, 2);
-  double m = std::abs(xx);
-  m = std::max(m, std::abs(xy));
-  m = std::max(m, std::abs(xz));
-  m = std::max(m, std::abs(yy));
-  m = std::max(m, std::abs(yz));
-  m = std::max(m, std::abs(zz));
+  const double m = bits::MaxAbsUpperTriangle(d);
   if (nonFinite || m == 0.0)
   {
     return false;
   }
   e = ExponentOf(m);
-  s(0, 0) = ScaleByPowerOfTwo(xx, -e);
-  s(1, 1) = ScaleByPowerOfTwo(yy, -e);
-  s(2, 2) = ScaleByPowerOfTwo(zz, -e);
-  s(0, 1) = s(1, 0) = ScaleByPowerOfTwo(xy, -e);
-  s(0, 2) = s(2, 0) = ScaleByPowerOfTwo(xz, -e);
-  s(1, 2) = s(2, 1) = ScaleByPowerOfTwo(yz, -e);
+  s = bits::ScaledSymmetric(d, e);
   return true;
 }
 
