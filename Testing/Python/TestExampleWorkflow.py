@@ -44,6 +44,18 @@ for channel, name in enumerate(("red", "green", "blue")):
     share = np.mean(drawn & (rgb[:, channel] > 1.5 * others + 20))
     check(share > 0.01, "%.1f%% of the picture is %s" % (100 * share, name))
 
+# The slice alone has those colours too: the curls must change the picture where they are drawn.
+simple.Hide(example["curls"], example["view"])
+bare = os.path.join(out, "workflow-without-curls.png")
+simple.SaveScreenshot(bare, example["view"], ImageResolution=[800, 800])
+reader.SetFileName(bare)
+reader.Modified()
+reader.Update()
+rgb_bare = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())[:, :3].astype(float)
+changed = np.mean(np.abs(rgb - rgb_bare).max(axis=1) > 30)
+check(changed > 0.05, "the lit curls cover %.0f%% of the picture over the slice" % (100 * changed))
+simple.Show(example["curls"], example["view"])
+
 # The state file the example wrote restores the pipeline, every property of every proxy.
 names = {name: proxy for (name, _), proxy in simple.GetSources().items()}
 before = {name: dtitest.property_values(proxy) for name, proxy in names.items()}
