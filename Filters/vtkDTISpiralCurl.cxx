@@ -45,6 +45,7 @@ struct Scratch
   std::vector<dti::Vector3> points;
   std::vector<dti::Tensor> tensors;
   std::vector<dti::curl::Source> sources;
+  std::vector<dti::curl::Analysis> analysis; // one fiber's, when the analysis is not kept
   dti::curl::Workspace workspace;
 };
 
@@ -172,6 +173,17 @@ CarryFiberFunction CarryFunctionOf(vtkAbstractArray* in, vtkAbstractArray* out)
   }
 }
 
+} // namespace
+
+// Where the curls of an execution go: 3 doubles per output vertex each (displacement optional).
+struct vtkDTISpiralCurl::Output
+{
+  double* curl = nullptr;
+  double* displacement = nullptr;
+};
+
+namespace
+{
 struct Carried
 {
   vtkAbstractArray* in = nullptr;
@@ -240,6 +252,7 @@ struct vtkDTISpiralCurl::AnalysisCache
   // One per output vertex. A plain array: AnalyzeFiber writes every entry, so the (80 bytes per
   // vertex) storage is not zero-filled first.
   std::unique_ptr<dti::curl::Analysis[]> analysis;
+  vtkIdType capacity = 0;                         ///< entries of `analysis`
   vtkSmartPointer<vtkPolyData> skeleton;          ///< output lines and carried point arrays
 
   bool SameKey(const AnalysisCache& o) const
@@ -391,64 +404,99 @@ int vtkDTISpiralCurl::RequestData(
     }
   }
   this->LastExecutionUsedCache = hit;
-  if (!hit)
-  {
-    this->Cache.reset();
-    vtkSmartPointer<vtkPolyData> skeleton = this->Analyze(
-      input, tensors, p, verticesAreInputPoints, key);
-    if (!skeleton)
-    {
-      output->Initialize();
-      return this->CheckAbort() ? 1 : 0;
-    }
-    key.skeleton = skeleton;
-    this->Cache.reset(new AnalysisCache(std::move(key)));
-  }
 
-  // The curls from the analysis: a few ns per vertex.
-  AnalysisCache& cache = *this->Cache;
-  const vtkIdType total = cache.offsets.back();
+  // The output points (and Displacement), filled fiber by fiber: by the analysis itself on a
+  // miss (each fiber's curl is made while its analysis is in cache), else from the cache.
+  const vtkIdType total = hit ? this->Cache->offsets.back() : key.offsets.back();
   vtkNew<vtkPoints> outPoints;
   outPoints->SetDataTypeToDouble();
   outPoints->SetNumberOfPoints(total);
   AdviseHugePages(outPoints->GetData());
-  double* curl = static_cast<vtkDoubleArray*>(outPoints->GetData())->GetPointer(0);
+  Output out;
+  out.curl = static_cast<vtkDoubleArray*>(outPoints->GetData())->GetPointer(0);
   vtkNew<vtkDoubleArray> displacementArray;
-  double* displacement = nullptr;
   if (this->ComputeDisplacement)
   {
     displacementArray->SetName(kDisplacement);
     displacementArray->SetNumberOfComponents(3);
     displacementArray->SetNumberOfTuples(total);
     AdviseHugePages(displacementArray);
-    displacement = displacementArray->GetPointer(0);
+    out.displacement = displacementArray->GetPointer(0);
   }
-  const double from = hit ? 0.1 : 0.9;
-  if (!InBlocks(this, fiberCount, from, 1.0, 5, [&](vtkIdType begin, vtkIdType end) {
-        for (vtkIdType c = begin; c < end; ++c)
-        {
-          const vtkIdType start = cache.offsets[c];
-          dti::curl::SynthesizeFiber(p, static_cast<std::uint64_t>(c),
-            cache.analysis.get() + start, cache.offsets[c + 1] - start, curl + 3 * start,
-            displacement ? displacement + 3 * start : nullptr);
-        }
-      }))
+  if (!hit)
   {
-    return 1;
+    // The previous execution's buffers serve again where they fit: fresh memory costs a page
+    // fault and the kernel's zeroing of every page on its first touch.
+    std::unique_ptr<AnalysisCache> previous = std::move(this->Cache);
+    if (this->CacheAnalysis)
+    {
+      if (previous && previous->capacity >= total && previous->capacity <= 2 * total + 4096)
+      {
+        key.analysis = std::move(previous->analysis);
+        key.capacity = previous->capacity;
+      }
+      else
+      {
+        key.analysis.reset(new dti::curl::Analysis[static_cast<std::size_t>(total)]);
+        key.capacity = total;
+        AdviseHugePages(key.analysis.get(), sizeof(dti::curl::Analysis) * total);
+      }
+    }
+    vtkSmartPointer<vtkPolyData> skeleton =
+      this->Analyze(input, tensors, p, verticesAreInputPoints, key, out);
+    previous.reset();
+    if (!skeleton)
+    {
+      output->Initialize();
+      return this->CheckAbort() ? 1 : 0;
+    }
+    key.skeleton = skeleton;
+    if (this->CacheAnalysis)
+    {
+      this->Cache.reset(new AnalysisCache(std::move(key)));
+    }
+    else
+    {
+      this->Cache.reset(); // nothing kept
+      output->SetPoints(outPoints);
+      output->SetLines(skeleton->GetLines());
+      output->GetPointData()->ShallowCopy(skeleton->GetPointData());
+      if (out.displacement)
+      {
+        output->GetPointData()->AddArray(displacementArray);
+      }
+      output->GetCellData()->PassData(input->GetCellData());
+      output->GetFieldData()->PassData(input->GetFieldData());
+      return 1;
+    }
   }
+  else
+  {
+    // The curls from the cached analysis: a few ns per vertex.
+    AnalysisCache& cached = *this->Cache;
+    if (!InBlocks(this, fiberCount, 0.0, 1.0, 5, [&](vtkIdType begin, vtkIdType end) {
+          for (vtkIdType c = begin; c < end; ++c)
+          {
+            const vtkIdType start = cached.offsets[c];
+            dti::curl::SynthesizeFiber(p, static_cast<std::uint64_t>(c),
+              cached.analysis.get() + start, cached.offsets[c + 1] - start, out.curl + 3 * start,
+              out.displacement ? out.displacement + 3 * start : nullptr);
+          }
+        }))
+    {
+      return 1;
+    }
+  }
+  AnalysisCache& cache = *this->Cache;
   output->SetPoints(outPoints);
   output->SetLines(cache.skeleton->GetLines());
   output->GetPointData()->ShallowCopy(cache.skeleton->GetPointData());
-  if (displacement)
+  if (out.displacement)
   {
     output->GetPointData()->AddArray(displacementArray);
   }
   output->GetCellData()->PassData(input->GetCellData());
   output->GetFieldData()->PassData(input->GetFieldData());
-  if (!this->CacheAnalysis)
-  {
-    this->Cache.reset();
-  }
   return 1;
 }
 
@@ -512,7 +560,8 @@ bool vtkDTISpiralCurl::CountVertices(
 }
 
 vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDataArray* tensors,
-  const dti::curl::Parameters& p, bool verticesAreInputPoints, AnalysisCache& cache)
+  const dti::curl::Parameters& p, bool verticesAreInputPoints, AnalysisCache& cache,
+  const Output& out)
 {
   vtkCellArray* lines = input->GetLines();
   const TupleReader inPoints(input->GetPoints()->GetData());
@@ -553,8 +602,6 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
 
   const std::vector<vtkIdType>& offsets = cache.offsets;
   const vtkIdType total = offsets[fiberCount];
-  cache.analysis.reset(new dti::curl::Analysis[static_cast<std::size_t>(total)]);
-  AdviseHugePages(cache.analysis.get(), sizeof(dti::curl::Analysis) * total);
 
   // 1. The carried point arrays. When the curl vertices are the input points (no resampling,
   // points numbered fiber after fiber), the input arrays are passed as they are: no copy.
@@ -588,8 +635,10 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   // Input point ids of the nearer vertex, only for arrays copied serially.
   std::vector<vtkIdType> nearest(anySerial ? static_cast<std::size_t>(total) : 0);
 
-  // 2. The analysis, fiber by fiber: resampling, eigen-analysis, frames, amplitudes.
-  if (!InBlocks(this, fiberCount, 0.1, 0.9, 20, [&](vtkIdType begin, vtkIdType end) {
+  // 2. The analysis, fiber by fiber: resampling, eigen-analysis, frames, amplitudes, and the
+  // fiber's curl right away, while its analysis is in cache. The analysis goes to the cache if
+  // one is kept, else to the thread's scratch.
+  if (!InBlocks(this, fiberCount, 0.1, 1.0, 20, [&](vtkIdType begin, vtkIdType end) {
         for (vtkIdType c = begin; c < end; ++c)
         {
           vtkIdType n = 0;
@@ -598,8 +647,16 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
           const vtkIdType start = offsets[c];
           const vtkIdType m = offsets[c + 1] - start;
           s.sources.resize(static_cast<std::size_t>(m));
-          dti::curl::AnalyzeFiber(p, s.points.data(), s.tensors.data(), n, s.workspace,
-            cache.analysis.get() + start, carried.empty() ? nullptr : s.sources.data());
+          dti::curl::Analysis* analysis = cache.analysis.get() + start;
+          if (!cache.analysis)
+          {
+            s.analysis.resize(static_cast<std::size_t>(m));
+            analysis = s.analysis.data();
+          }
+          dti::curl::AnalyzeFiber(p, s.points.data(), s.tensors.data(), n, s.workspace, analysis,
+            carried.empty() ? nullptr : s.sources.data());
+          dti::curl::SynthesizeFiber(p, static_cast<std::uint64_t>(c), analysis, m,
+            out.curl + 3 * start, out.displacement ? out.displacement + 3 * start : nullptr);
           for (const Carried& array : carried)
           {
             if (array.carry)

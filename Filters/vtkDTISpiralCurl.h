@@ -158,9 +158,12 @@ private:
   bool CountVertices(vtkPolyData* input, double h, std::vector<vtkIdType>& offsets,
     bool& verticesAreInputPoints);
 
-  // Resampling, eigen-analysis and carried arrays of `input` into `cache` (offsets, analysis);
-  // returns the output's lines and point arrays (the input's own arrays when
-  // verticesAreInputPoints), or null after an error or an abort.
+  struct Output;
+  // Resampling, eigen-analysis and carried arrays of `input` into `cache` (its offsets are set;
+  // the analysis is kept in cache.analysis when that is allocated, else only used fiber by
+  // fiber), and the curls of `out`. Returns the output's lines and point arrays (the input's own
+  // arrays when verticesAreInputPoints), or null after an error or an abort.
   vtkSmartPointer<vtkPolyData> Analyze(vtkPolyData* input, vtkDataArray* tensors,
-    const dti::curl::Parameters& p, bool verticesAreInputPoints, AnalysisCache& cache);
+    const dti::curl::Parameters& p, bool verticesAreInputPoints, AnalysisCache& cache,
+    const Output& out);
 };

@@ -7,8 +7,10 @@
 segments are all resampled x3), DTI-like tensors (9 components; as along tracked fibers, or with
 a random frame at every vertex) plus a scalar point array, A = 2 mm, W = 1 rad/mm, 16 samples
 per turn: about 1M output vertices.
-Times (median of the repetitions) the first execution (resampling + eigen-analysis + carried
-arrays + curls) and re-executions after changing only Amplitude or RandomSeed (cached analysis).
+Times (median of the repetitions) the executions after a change of the input (resampling +
+eigen-analysis + carried arrays + curls), with CacheAnalysis on (the default: the analysis is
+also kept) and off, the re-executions after changing only Amplitude or RandomSeed (cached
+analysis), and, once, the very first execution (fresh memory for everything).
 Runs the STDThread SMP backend (Debian's ParaView defaults to Sequential).
 """
 import argparse
@@ -79,33 +81,56 @@ curl = simple.DTISpiralCurl(Input=source, Tensors=["POINTS", "Tensors"])
 algorithm = curl.GetClientSideObject()
 
 
-cpu = {"first": [], "cached": []}
+cpu = {"very first": [], "first": [], "first, no cache": [], "cached": []}
+tensor_array = data.GetPointData().GetArray("Tensors")
+
+
+def input_changed():
+    tensor_array.Modified()
+    source.GetClientSideObject().Modified()
+    source.MarkModified(source)  # else the proxies skip the update
+
+
+clock = {}
+algorithm.AddObserver("StartEvent", lambda o, e: clock.update(
+    start=time.perf_counter(), start_cpu=time.process_time()))
+algorithm.AddObserver("EndEvent", lambda o, e: clock.update(
+    end=time.perf_counter(), end_cpu=time.process_time()))
 
 
 def timed(change, kind):
-    """Wall seconds of one update; its CPU seconds (all threads) go to cpu[kind]: on a shared
-    machine the CPU time is the steadier figure."""
+    """Wall seconds of the filter's own execution (from its StartEvent to its EndEvent: not the
+    proxies' work around it, e.g. ParaView's data information of a modified source); its CPU
+    seconds (all threads) go to cpu[kind]: on a shared machine the CPU time is the steadier
+    figure."""
     change()
-    start, start_cpu = time.perf_counter(), time.process_time()
+    clock.clear()
     curl.UpdatePipeline()
-    cpu[kind].append(time.process_time() - start_cpu)
-    return time.perf_counter() - start
+    assert "end" in clock, "the filter did not execute"
+    cpu[kind].append(clock["end_cpu"] - clock["start_cpu"])
+    return clock["end"] - clock["start"]
 
 
-first, cached = [], []
+very_first = [timed(lambda: None, "very first")]
+first, uncached, cached = [], [], []
 for r in range(args.repetitions):
-    first.append(timed(lambda: curl.SetPropertyWithName("CacheAnalysis", 0), "first"))
+    first.append(timed(input_changed, "first"))
+    cached.append(timed(lambda: setattr(curl, "Amplitude", 1.0 + 0.1 * r), "cached"))
+    cached.append(timed(lambda: setattr(curl, "RandomSeed", r + 1), "cached"))
+    curl.CacheAnalysis = 0
+    uncached.append(timed(input_changed, "first, no cache"))
     curl.CacheAnalysis = 1
     curl.UpdatePipeline()
-    cached.append(timed(lambda: setattr(curl, "Amplitude", 1.0 + 0.1 * r), "cached"))
-    cached.append(timed(lambda: setattr(curl, "RandomSeed", r), "cached"))
 vertices = algorithm.GetOutputDataObject(0).GetNumberOfPoints()
 print("%s tensors, %.2f mm steps, %d input vertices" % (args.tensors, args.step, count * length))
 print("| execution | threads | output vertices | median ms | median M vertices/s | "
       "median CPU ns / vertex (all threads) |")
 print("|---|---|---|---|---|---|")
-for name, kind, times in (("first (analysis + curls)", "first", first),
-                          ("new Amplitude or RandomSeed (cached)", "cached", cached)):
+for name, kind, times in (
+        ("very first (fresh process memory)", "very first", very_first),
+        ("input changed (analysis + curls, analysis kept)", "first", first),
+        ("input changed, CacheAnalysis off", "first, no cache", uncached),
+        ("new Amplitude or RandomSeed (cached)", "cached", cached)):
     median = float(np.median(times))
     print("| %s | %d | %d | %.1f | %.1f | %.0f |" % (
         name, args.threads, vertices, 1e3 * median, vertices / median / 1e6,
