@@ -40,6 +40,30 @@ inline Vector3 Direction(const Vector3& v)
   return w * (1.0 / w.norm());
 }
 
+// Direction(v) for a vector whose length |v| is known: one division where |v| is far from
+// under- and overflow (every practical fiber step), else Direction's scaled computation.
+inline Vector3 DirectionOfLength(const Vector3& v, double length)
+{
+  if (length > 1e-150 && length < 1e150)
+  {
+    return v * (1.0 / length);
+  }
+  return Direction(v);
+}
+
+// The tangent at an input vertex: the normalized sum of the unit directions of the nearest
+// non-degenerate segments before and after it; at a hairpin (the sum vanishes) or an end, the
+// one that exists.
+inline Vector3 VertexTangent(const Vector3& before, const Vector3& after)
+{
+  const Vector3 sum = before + after;
+  const double squared = sum.squaredNorm();
+  Vector3 t = squared > 1e-200 ? Vector3(sum * (1.0 / std::sqrt(squared))) : Direction(sum);
+  if (t.isZero())
+    t = after.isZero() ? before : after;
+  return t;
+}
+
 // Some unit vector perpendicular to unit `axis` (deterministic): the coordinate axis along which
 // `axis` is smallest, made perpendicular.
 inline Vector3 AnyPerpendicular(const Vector3& axis)
@@ -63,10 +87,10 @@ inline Vector3 ProjectPerpendicular(const Vector3& v, const Vector3& axis)
   return w.norm() > 1e-3 ? Vector3(w.normalized()) : Vector3::Zero();
 }
 
-// The frame carried from vertex to vertex (the previous vertex with a diffusion tensor).
+// The frame carried from vertex to vertex (the previous vertex with a diffusion tensor); its
+// axis (e1, or the stand-in for it) is e2 x e3.
 struct CarriedFrame
 {
-  Vector3 axis = Vector3::UnitX(); // e1, or the stand-in for it
   Vector3 e2 = Vector3::UnitY();
   Vector3 e3 = Vector3::UnitZ();
   bool valid = false;
@@ -98,8 +122,15 @@ inline Vector3 TransportedE2(
   return e2;
 }
 
+// Whether CurlFrame needs the fiber tangent for this eigen-analysis (only where e1 is undefined).
+inline bool NeedsTangent(const EigenSystem& es)
+{
+  return !es.e1Defined;
+}
+
 // The (e2, e3) frame of the curl at one vertex from its eigen-analysis and the fiber tangent
-// (zero when the fiber has none there), following the rules of DTISpiralCurl.h.
+// (zero when the fiber has none there; not read unless NeedsTangent), following the rules of
+// DTISpiralCurl.h.
 void CurlFrame(const EigenSystem& es, const Vector3& tangent, CarriedFrame& frame)
 {
   Vector3 axis = es.e1();
@@ -111,7 +142,7 @@ void CurlFrame(const EigenSystem& es, const Vector3& tangent, CarriedFrame& fram
     if (!tangent.isZero())
       axis = tangent;
     else if (frame.valid)
-      axis = frame.axis;
+      axis = frame.e2.cross(frame.e3);
     e2 = TransportedE2(frame, axis, es.e2());
     e3 = axis.cross(e2);
   }
@@ -138,8 +169,7 @@ void CurlFrame(const EigenSystem& es, const Vector3& tangent, CarriedFrame& fram
     if (e3.dot(frame.e3) < 0.0)
       e3 = -e3;
   }
-  frame.axis = e2.cross(e3); // right-handed (e1', e2, e3); e1's sign never enters Eq. 11
-  frame.e2 = e2;
+  frame.e2 = e2; // right-handed (e2 x e3, e2, e3); e1's sign never enters Eq. 11
   frame.e3 = e3;
   frame.valid = true;
 }
@@ -230,11 +260,23 @@ bool Amplitudes(const Parameters& p, const Vector3& sortedEigenvalues, double& a
   {
     return false;
   }
-  const double r2 = std::max(sortedEigenvalues[1], 0.0) / c1;
-  const double r3 = std::max(sortedEigenvalues[2], 0.0) / c1;
-  const double sum = 1.0 + r2 + r3;
-  const double ln2 = r2 / sum;
-  const double ln3 = r3 / sum;
+  const double c2 = std::max(sortedEigenvalues[1], 0.0);
+  const double c3 = std::max(sortedEigenvalues[2], 0.0);
+  double ln2, ln3;
+  if (c1 > 1e-300 && c1 < 1e300)
+  {
+    const double inverse = 1.0 / (c1 + c2 + c3); // c2, c3 <= c1: no overflow
+    ln2 = c2 * inverse;
+    ln3 = c3 * inverse;
+  }
+  else
+  {
+    const double r2 = c2 / c1;
+    const double r3 = c3 / c1;
+    const double sum = 1.0 + r2 + r3;
+    ln2 = r2 / sum;
+    ln3 = r3 / sum;
+  }
   if (p.mapping == AmplitudeMapping::CpRange)
   {
     const double cp = 2.0 * (ln2 - ln3);
@@ -260,94 +302,101 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
   Parameters unit = p; // amplitudes for A = 1: A is applied by SynthesizeFiber
   unit.amplitude = 1.0;
 
-  // Unit direction of every segment (zero for duplicate points) and, for every vertex, the
-  // direction of the nearest non-degenerate segment at or after it.
-  // Also every segment's length and the number of curl vertices (as ResampledCount).
+  // Every segment's length, part count and unit direction (zero for duplicate points) and, for
+  // every vertex, the direction of the nearest non-degenerate segment at or after it.
   std::vector<Vector3>& direction = workspace.segmentDirection;
   std::vector<Vector3>& next = workspace.nextDirection;
   std::vector<double>& segmentLength = workspace.segmentLength;
+  std::vector<std::int64_t>& segmentParts = workspace.segmentParts;
   direction.resize(static_cast<std::size_t>(n));
   next.resize(static_cast<std::size_t>(n));
   segmentLength.resize(static_cast<std::size_t>(n));
+  segmentParts.resize(static_cast<std::size_t>(n));
   direction[n - 1] = Vector3::Zero();
   next[n - 1] = Vector3::Zero();
   segmentLength[n - 1] = 0.0;
+  segmentParts[n - 1] = 1;
   std::int64_t m = 1;
   for (std::int64_t j = n - 2; j >= 0; --j)
   {
     const Vector3 step = points[j + 1] - points[j];
-    segmentLength[j] = step.norm();
-    m += SegmentParts(segmentLength[j], h);
-    direction[j] = Direction(step);
+    const double length = step.norm();
+    segmentLength[j] = length;
+    segmentParts[j] = SegmentParts(length, h);
+    m += segmentParts[j];
+    direction[j] = length > 0.0 ? DirectionOfLength(step, length) : Vector3::Zero();
     next[j] = direction[j].isZero() ? next[j + 1] : direction[j];
   }
+  const bool resampled = m != n;
 
-  // 1. Positions, arc lengths, tangents and tensors of the (resampled) vertices.
+  // 1. Positions, arc lengths and (where resampled) tensors of the curl vertices.
   std::vector<Tensor>& tensor = workspace.tensor;
-  std::vector<Vector3>& tangent = workspace.tangent;
   std::vector<EigenSystem>& eigen = workspace.eigen;
-  tensor.resize(static_cast<std::size_t>(m));
-  tangent.resize(static_cast<std::size_t>(m));
+  if (resampled)
+  {
+    tensor.resize(static_cast<std::size_t>(m));
+  }
   eigen.resize(static_cast<std::size_t>(m));
-  Vector3 before = Vector3::Zero(); // direction of the nearest non-degenerate segment before
-  double arc = 0.0;                 // arc length of F up to vertex j
-  std::int64_t k = 0;               // output vertex
+  double arc = 0.0; // arc length of F up to vertex j
+  std::int64_t k = 0; // curl vertex
   for (std::int64_t j = 0; j < n; ++j)
   {
     const double length = segmentLength[j];
-    const std::int64_t parts = j + 1 < n ? SegmentParts(length, h) : 1;
-    for (std::int64_t q = 0; q < parts; ++q, ++k)
+    const std::int64_t parts = segmentParts[j];
+    analysis[k].position = points[j];
+    analysis[k].t = arc;
+    if (resampled)
+      tensor[k] = tensors[j];
+    if (source)
+      source[k] = Source{ j, 0.0 };
+    ++k;
+    for (std::int64_t q = 1; q < parts; ++q, ++k)
     {
       const double s = static_cast<double>(q) / static_cast<double>(parts);
       Analysis& a = analysis[k];
-      if (q == 0)
-      {
-        a.position = points[j];
-        tensor[k] = tensors[j];
-        tangent[k] = Direction(before + next[j]);
-        if (tangent[k].isZero())
-          tangent[k] = next[j].isZero() ? before : next[j]; // hairpin or end of fiber
-      }
-      else
-      {
-        a.position = (1.0 - s) * points[j] + s * points[j + 1];
-        tensor[k] = (1.0 - s) * tensors[j] + s * tensors[j + 1];
-        tangent[k] = direction[j];
-      }
+      a.position = (1.0 - s) * points[j] + s * points[j + 1];
       a.t = arc + s * length;
+      tensor[k] = (1.0 - s) * tensors[j] + s * tensors[j + 1];
       if (source)
-      {
-        source[k].first = j;
-        source[k].weight = s;
-      }
-    }
-    if (j + 1 < n && !direction[j].isZero())
-    {
-      before = direction[j];
+        source[k] = Source{ j, s };
     }
     arc += length;
   }
 
   // 2. The eigen-analysis, warm-started along the fiber (DTISpiralCurlWarmFrame.h).
-  FiberEigenSystems(tensor.data(), m, eigen.data());
+  FiberEigenSystems(resampled ? tensor.data() : tensors, m, eigen.data());
 
-  // 3. Frames made continuous, and amplitudes.
+  // 3. Frames made continuous, and amplitudes. The tangent is only needed where e1 is
+  // undefined: at an input vertex the sum of the directions of the nearest non-degenerate
+  // segments before and after it, inside a segment its direction.
   CarriedFrame frame;
-  for (k = 0; k < m; ++k)
+  Vector3 before = Vector3::Zero(); // direction of the nearest non-degenerate segment before j
+  k = 0;
+  for (std::int64_t j = 0; j < n; ++j)
   {
-    Analysis& a = analysis[k];
-    const EigenSystem& es = eigen[k];
-    double a2 = 0.0;
-    double a3 = 0.0;
-    if (es.Valid() && Amplitudes(unit, es.values, a2, a3))
+    for (std::int64_t q = 0; q < segmentParts[j]; ++q, ++k)
     {
-      CurlFrame(es, tangent[k], frame);
-      a.u2 = a2 * frame.e2;
-      a.u3 = a3 * frame.e3;
+      Analysis& a = analysis[k];
+      const EigenSystem& es = eigen[k];
+      double a2 = 0.0;
+      double a3 = 0.0;
+      if (es.Valid() && Amplitudes(unit, es.values, a2, a3))
+      {
+        Vector3 tangent = Vector3::Zero();
+        if (NeedsTangent(es))
+          tangent = q == 0 ? VertexTangent(before, next[j]) : direction[j];
+        CurlFrame(es, tangent, frame);
+        a.u2 = a2 * frame.e2;
+        a.u3 = a3 * frame.e3;
+      }
+      else
+      {
+        a.u2 = a.u3 = Vector3::Zero();
+      }
     }
-    else
+    if (j + 1 < n && !direction[j].isZero())
     {
-      a.u2 = a.u3 = Vector3::Zero();
+      before = direction[j];
     }
   }
 }

@@ -142,8 +142,8 @@ struct Workspace
   std::vector<Vector3> segmentDirection;
   std::vector<Vector3> nextDirection;
   std::vector<double> segmentLength;
-  std::vector<Tensor> tensor;       ///< per curl vertex
-  std::vector<Vector3> tangent;     ///< per curl vertex
+  std::vector<std::int64_t> segmentParts;
+  std::vector<Tensor> tensor;       ///< per curl vertex, where the fiber is resampled
   std::vector<EigenSystem> eigen;   ///< per curl vertex
   std::vector<Analysis> analysis;
 };

@@ -259,21 +259,23 @@ inline void Step(Lanes& x)
 }
 #endif
 
-// The warm result of lane c for the tensor d if its steps converged, else the full solver's;
-// updates the carried frame.
-inline EigenSystem Finish(const Lanes& x, int c, const Tensor& d, WarmFrame& warm)
+// The warm result of lane c for the tensor d into `out` if its steps converged (true; else
+// false, and the caller asks the full solver). The carried frame of a converged lane is the lane's own frame (FiberEigenSystems keeps it there;
+// WarmEigenSystem copies it to warm.vectors): its signs may differ from out's, which has the
+// sign convention, and sign flips of the frame change no bit of the next step's result but
+// signs (every operation of a step is odd or even in each vector).
+inline bool Finish(const Lanes& x, int c, WarmFrame& warm, EigenSystem& out)
 {
   const double l0 = x.l[0][c], l1 = x.l[1][c], l2 = x.l[2][c];
   if (!(x.ok[c] != 0 && x.unit[c] != 0 && x.rho[c] <= kWarmAcceptRatio && l0 > l1 && l1 > l2))
   {
-    return Full(d, warm);
+    return false;
   }
   ++warm.warmCount;
   Vector3 v0(x.v[0][c], x.v[1][c], x.v[2][c]);
   Vector3 v1(x.v[3][c], x.v[4][c], x.v[5][c]);
   ApplySignConvention(v0);
   ApplySignConvention(v1);
-  EigenSystem out;
   out.vectors.col(0) = v0;
   out.vectors.col(1) = v1;
   out.vectors.col(2) = v0.cross(v1);
@@ -286,13 +288,12 @@ inline EigenSystem Finish(const Lanes& x, int c, const Tensor& d, WarmFrame& war
     out.values[i] = std::min(std::max(ScaleByPowerOfTwo(l[i], x.exponent[c]), -DBL_MAX), DBL_MAX);
   }
   out.status = EigenStatus::Ok;
-  warm.vectors = out.vectors;
-  Remember(d, out, warm);
-  return out;
+  return true;
 }
 
-// Starts lane c on tensor d from the carried frame; false when the full solver must decide.
-inline bool Start(Lanes& x, int c, const Tensor& d, const WarmFrame& warm)
+// Starts lane c on tensor d from the carried frame (warm.vectors, copied into the lane unless
+// `laneHasFrame`); false when the full solver must decide.
+inline bool Start(Lanes& x, int c, const Tensor& d, const WarmFrame& warm, bool laneHasFrame)
 {
   Eigen::Matrix3d s;
   if (!warm.valid || !ScaledTensor(d, s, x.exponent[c]))
@@ -305,9 +306,12 @@ inline bool Start(Lanes& x, int c, const Tensor& d, const WarmFrame& warm)
   x.syy[c] = s(1, 1);
   x.syz[c] = s(1, 2);
   x.szz[c] = s(2, 2);
-  for (int i = 0; i < 9; ++i)
+  if (!laneHasFrame)
   {
-    x.v[i][c] = warm.vectors(i % 3, i / 3);
+    for (int i = 0; i < 9; ++i)
+    {
+      x.v[i][c] = warm.vectors(i % 3, i / 3);
+    }
   }
   x.ok[c] = -1;
   x.unit[c] = -1;
@@ -344,7 +348,7 @@ EigenSystem WarmEigenSystem(const Tensor& d, WarmFrame& warm)
   // Lane 0 of the lockstep code (the other lanes idle): the same bits as FiberEigenSystems.
   Lanes x;
   ResetLanes(x);
-  if (!Start(x, 0, d, warm))
+  if (!Start(x, 0, d, warm, false))
   {
     return Full(d, warm);
   }
@@ -355,7 +359,14 @@ EigenSystem WarmEigenSystem(const Tensor& d, WarmFrame& warm)
     Step(x);
     x.stepping[0] = x.ok[0] != 0 && x.rho[0] > kWarmAcceptRatio ? -1 : 0;
   }
-  return Finish(x, 0, d, warm);
+  EigenSystem out;
+  if (!Finish(x, 0, warm, out))
+  {
+    return Full(d, warm);
+  }
+  warm.vectors = out.vectors;
+  Remember(d, out, warm);
+  return out;
 }
 
 int WarmLanes(std::int64_t m)
@@ -375,6 +386,7 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
   ResetLanes(x);
   bool started[kWarmLanes] = {};
   bool repeated[kWarmLanes] = {};
+  bool laneHasFrame[kWarmLanes] = {}; // the lane holds warm[c]'s frame (else warm[c].vectors)
   std::int64_t begin[kWarmLanes + 1] = {};
   for (int c = 0; c <= lanes; ++c)
   {
@@ -393,11 +405,14 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
       const std::int64_t i = begin[c] + k;
       // The previous vertex of the run stands for WarmEigenSystem's remembered call (no copy).
       repeated[c] = i < begin[c + 1] && i > begin[c] && SameBits(d[i], d[i - 1]);
-      started[c] = i < begin[c + 1] && !repeated[c] && Start(x, c, d[i], warm[c]);
+      started[c] =
+        i < begin[c + 1] && !repeated[c] && Start(x, c, d[i], warm[c], laneHasFrame[c]);
       x.stepping[c] = started[c] ? -1 : 0;
       any = any || started[c];
     }
     // A lane stops where WarmEigenSystem would: the results are the same bit for bit.
+    Vd before[9]; // the frames the steps start from (restored if the full solver keeps them)
+    std::memcpy(before, x.v, sizeof before);
     for (int step = 0; step < kWarmMaximumSteps && any; ++step)
     {
       Step(x);
@@ -422,7 +437,22 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
       }
       else if (i < begin[c + 1])
       {
-        out[i] = started[c] ? Finish(x, c, d[i], warm[c]) : Full(d[i], warm[c]);
+        if (started[c] && Finish(x, c, warm[c], out[i]))
+        {
+          laneHasFrame[c] = true; // warm[c].vectors is left behind
+          continue;
+        }
+        out[i] = Full(d[i], warm[c]);
+        if (out[i].status == EigenStatus::Ok)
+        {
+          laneHasFrame[c] = false; // the full solver's frame, in warm[c].vectors
+        }
+        else if (started[c])
+        {
+          // No new frame: the one carried is the lane's before its refused steps.
+          for (int v = 0; v < 9; ++v)
+            x.v[v][c] = before[v][c];
+        }
       }
     }
   }
