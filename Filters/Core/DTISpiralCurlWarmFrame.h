@@ -47,7 +47,9 @@ constexpr int kWarmMaximumSteps = 4;
 /// non-zero tensor. Start every fiber with a default-constructed one.
 struct WarmFrame
 {
-  Eigen::Matrix3d vectors = Eigen::Matrix3d::Identity(); ///< columns e1, e2, e3
+  /// columns e1, e2, e3 of the last vertex (up to their signs: the frame the next step starts
+  /// from, not necessarily with the sign convention of its result)
+  Eigen::Matrix3d vectors = Eigen::Matrix3d::Identity();
   bool valid = false;
   // The last tensor and its result: a tensor bit-identical to the previous one (duplicate
   // points, constant stretches) gets the identical result, as from the full solver.
