@@ -301,7 +301,10 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
     }
     // A lane stops where WarmEigenSystem would: the results are the same bit for bit.
     Vd before[9]; // the frames the steps start from (restored if the full solver keeps them)
-    std::memcpy(before, x.v, sizeof before);
+    for (int v = 0; v < 9; ++v)
+    {
+      before[v] = x.v[v]; // (not memcpy: GCC makes that a slow `rep movsq`)
+    }
     for (int step = 0; step < kWarmMaximumSteps && any; ++step)
     {
       Step(x);

@@ -70,7 +70,7 @@ EigenSystem WarmEigenSystem(const Tensor& d, WarmFrame& warm);
 
 /// Chains FiberEigenSystems runs side by side, and the shortest run it cuts.
 constexpr int kWarmLanes = 4;
-constexpr std::int64_t kWarmMinimumRun = 32;
+constexpr std::int64_t kWarmMinimumRun = 16;
 
 /// How many runs FiberEigenSystems cuts a fiber of m vertices into: min(kWarmLanes,
 /// m / kWarmMinimumRun), at least 1 (a function of m only: deterministic).

@@ -344,8 +344,8 @@ TEST(SpiralCurlWarmFrame, BadTensorsDuplicatesAndDeterminism)
     }
   }
   EXPECT_EQ(curl::WarmLanes(0), 1);
-  EXPECT_EQ(curl::WarmLanes(63), 1);
-  EXPECT_EQ(curl::WarmLanes(64), 2);
+  EXPECT_EQ(curl::WarmLanes(31), 1);
+  EXPECT_EQ(curl::WarmLanes(32), 2);
 }
 
 // The vectorizable sin / cos of SynthesizeFiber (DTISpiralCurl.h): within ~1 ulp of the exact

@@ -30,52 +30,77 @@ parser.add_argument("--threads", type=int, default=2)
 parser.add_argument("--repetitions", type=int, default=7)
 parser.add_argument("--tensors", choices=("tracked", "random"), default="tracked")
 parser.add_argument("--step", type=float, default=0.3, help="mm; 1.0: every segment resampled x3")
+parser.add_argument("--fibers", choices=("random-walk", "helix"), default="random-walk",
+                    help="helix: fibers tracked by DTI Fiber Tracking (0.5 mm steps, 21 seeds "
+                    "per voxel) through SlicerDMRI's helix, Testing/Data/nrrd/helix-DTI.nhdr")
 args, _ = parser.parse_known_args()
 simple.LoadPlugin(args.plugin, remote=False, ns=vars(simple))
 vtkSMPTools.SetBackend("STDThread")
 vtkSMPTools.Initialize(args.threads)
 
-rng = np.random.default_rng(42)
-parts = int(np.ceil(args.step / (2 * np.pi / 16)))  # curl vertices per segment (h = 0.39 mm)
-count, length = 2000, 500 // parts + 1 if parts > 1 else 500
-# Random-walk fibers: every step turns the direction by noise of 0.05 per component.
-directions = np.empty((count, length, 3))
-direction = rng.normal(size=(count, 3))
-for k in range(length):
-    direction /= np.linalg.norm(direction, axis=1)[:, None]
-    directions[:, k] = direction
-    direction = direction + 0.05 * rng.normal(size=(count, 3))
-fibers = list(np.cumsum(args.step * directions, axis=1))
-L = np.array([1.7e-3, 0.5e-3, 0.3e-3])
-if args.tensors == "random":
-    # A random frame at every vertex: the warm-started frame never applies (worst case).
-    q = rng.normal(size=(count * length, 4))
-    q /= np.linalg.norm(q, axis=1)[:, None]
-    w, x, y, z = q.T
-    R = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
-                  2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-                  2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-                 axis=1).reshape(-1, 3, 3)
-    T = np.einsum("nij,j,nkj->nik", R, L, R).reshape(-1, 9)
+def tracked_helix():
+    """Fibers tracked through the helix, with their Tensors, ArcLength and FA point arrays."""
+    import os
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Data", "nrrd",
+                        "helix-DTI.nhdr")
+    reader = simple.DTINrrdReader(FileName=path)
+    tracking = simple.DTIFiberTracking(Input=reader, MaskArray="Mask", SeedingMode="Volume",
+                                       StepUnit="Millimetres", StepSize=0.5, SeedsPerVoxel=21)
+    tracking.UpdatePipeline()
+    fibers = vtkPolyData()
+    fibers.DeepCopy(tracking.GetClientSideObject().GetOutputDataObject(0))
+    fibers.GetCellData().Initialize()
+    simple.Delete(tracking)
+    simple.Delete(reader)
+    return fibers
+
+
+if args.fibers == "helix":
+    data = tracked_helix()
+    count, length = data.GetNumberOfLines(), data.GetNumberOfPoints() / data.GetNumberOfLines()
 else:
-    # As along tracked fibers: e1 along the step, e2 carried along and twisting 0.01 rad per
-    # step about e1, eigenvalues varying smoothly (as BenchSpiralCurl.cxx).
-    e2 = np.cross(directions[:, 0], rng.normal(size=(count, 3)))
-    E2 = np.empty_like(directions)
+    rng = np.random.default_rng(42)
+    parts = int(np.ceil(args.step / (2 * np.pi / 16)))  # curl vertices per segment (h = 0.39 mm)
+    count, length = 2000, 500 // parts + 1 if parts > 1 else 500
+    # Random-walk fibers: every step turns the direction by noise of 0.05 per component.
+    directions = np.empty((count, length, 3))
+    direction = rng.normal(size=(count, 3))
     for k in range(length):
-        e1 = directions[:, k]
-        e2 = e2 - np.sum(e2 * e1, axis=1)[:, None] * e1
-        e2 /= np.linalg.norm(e2, axis=1)[:, None]
-        e2 = np.cos(0.01) * e2 + np.sin(0.01) * np.cross(e1, e2)
-        E2[:, k] = e2
-    E1 = directions
-    E3 = np.cross(E1, E2)
-    c = np.sin(0.05 * np.arange(length)[None, :] + rng.uniform(0, 2 * np.pi, size=(count, 1)))
-    l1, l2, l3 = 1.7e-3 + 1e-4 * c, 0.5e-3 + 0.5e-4 * c, 0.3e-3 - 0.5e-4 * c
-    T = (l1[..., None, None] * E1[..., :, None] * E1[..., None, :] +
-         l2[..., None, None] * E2[..., :, None] * E2[..., None, :] +
-         l3[..., None, None] * E3[..., :, None] * E3[..., None, :]).reshape(-1, 9)
-data = curlfibers.polylines(fibers, {"Tensors": T, "S": rng.uniform(size=count * length)})
+        direction /= np.linalg.norm(direction, axis=1)[:, None]
+        directions[:, k] = direction
+        direction = direction + 0.05 * rng.normal(size=(count, 3))
+    fibers = list(np.cumsum(args.step * directions, axis=1))
+    L = np.array([1.7e-3, 0.5e-3, 0.3e-3])
+    if args.tensors == "random":
+        # A random frame at every vertex: the warm-started frame never applies (worst case).
+        q = rng.normal(size=(count * length, 4))
+        q /= np.linalg.norm(q, axis=1)[:, None]
+        w, x, y, z = q.T
+        R = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+                      2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                      2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+                     axis=1).reshape(-1, 3, 3)
+        T = np.einsum("nij,j,nkj->nik", R, L, R).reshape(-1, 9)
+    else:
+        # As along tracked fibers: e1 along the step, e2 carried along and twisting 0.01 rad per
+        # step about e1, eigenvalues varying smoothly (as BenchSpiralCurl.cxx).
+        e2 = np.cross(directions[:, 0], rng.normal(size=(count, 3)))
+        E2 = np.empty_like(directions)
+        for k in range(length):
+            e1 = directions[:, k]
+            e2 = e2 - np.sum(e2 * e1, axis=1)[:, None] * e1
+            e2 /= np.linalg.norm(e2, axis=1)[:, None]
+            e2 = np.cos(0.01) * e2 + np.sin(0.01) * np.cross(e1, e2)
+            E2[:, k] = e2
+        E1 = directions
+        E3 = np.cross(E1, E2)
+        c = np.sin(0.05 * np.arange(length)[None, :] + rng.uniform(0, 2 * np.pi, size=(count, 1)))
+        l1, l2, l3 = 1.7e-3 + 1e-4 * c, 0.5e-3 + 0.5e-4 * c, 0.3e-3 - 0.5e-4 * c
+        T = (l1[..., None, None] * E1[..., :, None] * E1[..., None, :] +
+             l2[..., None, None] * E2[..., :, None] * E2[..., None, :] +
+             l3[..., None, None] * E3[..., :, None] * E3[..., None, :]).reshape(-1, 9)
+    data = curlfibers.polylines(fibers, {"Tensors": T, "S": rng.uniform(size=count * length)})
 source = curlfibers.producer(data)
 curl = simple.DTISpiralCurl(Input=source, Tensors=["POINTS", "Tensors"])
 algorithm = curl.GetClientSideObject()
@@ -122,7 +147,10 @@ for r in range(args.repetitions):
     curl.CacheAnalysis = 1
     curl.UpdatePipeline()
 vertices = algorithm.GetOutputDataObject(0).GetNumberOfPoints()
-print("%s tensors, %.2f mm steps, %d input vertices" % (args.tensors, args.step, count * length))
+if args.fibers == "helix":
+    print("%d fibers tracked through the helix, %d input vertices" % (count, data.GetNumberOfPoints()))
+else:
+    print("%s tensors, %.2f mm steps, %d input vertices" % (args.tensors, args.step, count * length))
 print("| execution | threads | output vertices | median ms | median M vertices/s | "
       "median CPU ns / vertex (all threads) |")
 print("|---|---|---|---|---|---|")
