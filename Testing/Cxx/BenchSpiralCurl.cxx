@@ -2,6 +2,11 @@
 //
 // A standalone program (no gtest), Release build. Usage:
 //   BenchSpiralCurl [threads=2] [repetitions=7] [only workloads whose name contains this]
+//   [fibers file]
+// The fibers file adds the workload "fibers from file": fibers that
+// `pvpython Testing/Python/BenchSpiralCurl.py --fibers helix --dump FILE` wrote (those DTI Fiber
+// Tracking makes through SlicerDMRI's helix: int64 fiber count, int64 point count, int64
+// offsets[fibers + 1], double points[3 n], double tensors[9 n]).
 // Workload: 2000 fibers of 500 vertices (1M curl vertices), steps of 0.3 mm along a random-walk
 // path, tensors as along a tracked fiber (see MakeFibers) with DTI-like eigenvalues
 // (1.7, 0.5, 0.3)e-3; W = 1 rad/mm, 16 samples per turn (h = 0.39 mm: no resampling), the same
@@ -94,6 +99,65 @@ Fibers MakeFibers(int count, int length, double step, bool tracked, std::mt19937
     f.start.push_back(static_cast<std::int64_t>(f.points.size()));
   }
   return f;
+}
+
+// Fibers from a file of BenchSpiralCurl.py --dump (see the file comment); empty if unreadable.
+Fibers ReadFibers(const std::string& path)
+{
+  Fibers f;
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file)
+    return f;
+  std::int64_t counts[2] = { 0, 0 };
+  bool ok = std::fread(counts, sizeof counts, 1, file) == 1 && counts[0] > 0 && counts[1] > 0;
+  std::vector<double> points, tensors;
+  if (ok)
+  {
+    f.start.resize(static_cast<std::size_t>(counts[0] + 1));
+    points.resize(static_cast<std::size_t>(3 * counts[1]));
+    tensors.resize(static_cast<std::size_t>(9 * counts[1]));
+    ok = std::fread(f.start.data(), sizeof(std::int64_t), f.start.size(), file) == f.start.size() &&
+      std::fread(points.data(), sizeof(double), points.size(), file) == points.size() &&
+      std::fread(tensors.data(), sizeof(double), tensors.size(), file) == tensors.size() &&
+      f.start.back() == counts[1];
+  }
+  std::fclose(file);
+  if (!ok)
+    return Fibers();
+  for (std::int64_t i = 0; i < counts[1]; ++i)
+  {
+    f.points.emplace_back(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+    f.tensors.push_back(Eigen::Map<const Eigen::Matrix3d>(&tensors[9 * i]).transpose());
+  }
+  return f;
+}
+
+// The tensors at the curl vertices of f (resampled as FiberCurl does), as fibers, for the
+// statistics of the warm-started frame on what the filter actually solves.
+Fibers Resampled(const Fibers& f)
+{
+  const double h = dti::curl::MaximumSegmentLength(dti::curl::Parameters());
+  Fibers r;
+  r.start.push_back(0);
+  for (std::size_t i = 0; i + 1 < f.start.size(); ++i)
+  {
+    for (std::int64_t j = f.start[i]; j < f.start[i + 1]; ++j)
+    {
+      r.points.push_back(f.points[j]);
+      r.tensors.push_back(f.tensors[j]);
+      if (j + 1 == f.start[i + 1])
+        break;
+      const std::int64_t parts = dti::curl::SegmentParts((f.points[j + 1] - f.points[j]).norm(), h);
+      for (std::int64_t q = 1; q < parts; ++q)
+      {
+        const double s = static_cast<double>(q) / static_cast<double>(parts);
+        r.points.push_back((1.0 - s) * f.points[j] + s * f.points[j + 1]);
+        r.tensors.push_back((1.0 - s) * f.tensors[j] + s * f.tensors[j + 1]);
+      }
+    }
+    r.start.push_back(static_cast<std::int64_t>(r.points.size()));
+  }
+  return r;
 }
 
 // Seconds for one pass over all fibers with `threads` threads. With `analysis` given, only
@@ -231,12 +295,20 @@ int main(int argc, char** argv)
   const Fibers dense = MakeFibers(2000, 500, 0.3, true, rng);
   const Fibers sparse = MakeFibers(2000, 167, 1.0, true, rng);
   const Fibers random = MakeFibers(2000, 500, 0.3, false, rng);
+  const Fibers file = argc > 4 ? ReadFibers(argv[4]) : Fibers();
+  if (argc > 4 && file.points.empty())
+  {
+    std::fprintf(stderr, "Cannot read fibers from %s\n", argv[4]);
+    return 1;
+  }
   if (only.empty())
   {
     EigenTimings("tracked-like dense", dense, repetitions);
     EigenTimings("tracked-like sparse (input vertices)", sparse, repetitions);
     EigenTimings("random frames", random, repetitions);
   }
+  if (!file.points.empty())
+    EigenTimings("fibers from file (at the curl vertices)", Resampled(file), repetitions);
   std::printf("| workload | threads | input vertices | output vertices | median ms | "
               "median M vertices/s | best M vertices/s | median CPU ns / vertex (all threads) |\n"
               "|---|---|---|---|---|---|---|---|\n");
@@ -250,5 +322,7 @@ int main(int argc, char** argv)
     Run("dense, analysis cached (new A or phase)", dense, threads, repetitions, true);
   if (chosen("sparse, analysis cached (new A or phase)"))
     Run("sparse, analysis cached (new A or phase)", sparse, threads, repetitions, true);
+  if (!file.points.empty() && chosen("fibers from file"))
+    Run("fibers from file", file, threads, repetitions, false);
   return 0;
 }

@@ -33,6 +33,8 @@ parser.add_argument("--step", type=float, default=0.3, help="mm; 1.0: every segm
 parser.add_argument("--fibers", choices=("random-walk", "helix"), default="random-walk",
                     help="helix: fibers tracked by DTI Fiber Tracking (0.5 mm steps, 21 seeds "
                     "per voxel) through SlicerDMRI's helix, Testing/Data/nrrd/helix-DTI.nhdr")
+parser.add_argument("--dump", help="also write the fibers (points, 9-component tensors) for "
+                    "build/bin/BenchSpiralCurl's fourth argument")
 args, _ = parser.parse_known_args()
 simple.LoadPlugin(args.plugin, remote=False, ns=vars(simple))
 vtkSMPTools.SetBackend("STDThread")
@@ -101,6 +103,17 @@ else:
              l2[..., None, None] * E2[..., :, None] * E2[..., None, :] +
              l3[..., None, None] * E3[..., :, None] * E3[..., None, :]).reshape(-1, 9)
     data = curlfibers.polylines(fibers, {"Tensors": T, "S": rng.uniform(size=count * length)})
+if args.dump:
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    offsets = vtk_to_numpy(data.GetLines().GetOffsetsArray()).astype(np.int64)
+    ids = vtk_to_numpy(data.GetLines().GetConnectivityArray()).astype(np.int64)
+    points = vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64)[ids]
+    tensors = vtk_to_numpy(data.GetPointData().GetArray("Tensors")).astype(np.float64)[ids]
+    with open(args.dump, "wb") as f:
+        np.array([len(offsets) - 1, len(ids)], dtype=np.int64).tofile(f)
+        offsets.tofile(f)
+        points.tofile(f)
+        tensors.reshape(-1, 9).tofile(f)
 source = curlfibers.producer(data)
 curl = simple.DTISpiralCurl(Input=source, Tensors=["POINTS", "Tensors"])
 algorithm = curl.GetClientSideObject()
