@@ -701,22 +701,31 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   }
 
   // 3. The skeleton: one polyline per fiber (same order, so cell data pass unchanged) and the
-  // carried point arrays; the points are the curls, filled in per execution.
-  vtkNew<vtkIdTypeArray> cellOffsets;
-  cellOffsets->SetNumberOfTuples(fiberCount + 1);
-  std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
-  vtkNew<vtkIdTypeArray> connectivity;
-  connectivity->SetNumberOfTuples(total);
-  AdviseHugePages(connectivity);
-  vtkIdType* connectivityIds = connectivity->GetPointer(0);
-  vtkSMPTools::For(0, total, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType k = begin; k < end; ++k)
-      connectivityIds[k] = k;
-  });
-  vtkNew<vtkCellArray> outLines;
-  outLines->SetData(cellOffsets, connectivity);
+  // carried point arrays; the points are the curls, filled in per execution. When the curl
+  // vertices are the input points in their order, the input's lines are exactly these
+  // polylines and are shared (as filters that keep the structure share it).
   auto skeleton = vtkSmartPointer<vtkPolyData>::New();
-  skeleton->SetLines(outLines);
+  if (verticesAreInputPoints)
+  {
+    skeleton->SetLines(lines);
+  }
+  else
+  {
+    vtkNew<vtkIdTypeArray> cellOffsets;
+    cellOffsets->SetNumberOfTuples(fiberCount + 1);
+    std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
+    vtkNew<vtkIdTypeArray> connectivity;
+    connectivity->SetNumberOfTuples(total);
+    AdviseHugePages(connectivity);
+    vtkIdType* connectivityIds = connectivity->GetPointer(0);
+    vtkSMPTools::For(0, total, [&](vtkIdType begin, vtkIdType end) {
+      for (vtkIdType k = begin; k < end; ++k)
+        connectivityIds[k] = k;
+    });
+    vtkNew<vtkCellArray> outLines;
+    outLines->SetData(cellOffsets, connectivity);
+    skeleton->SetLines(outLines);
+  }
   vtkPointData* outPD = skeleton->GetPointData();
   if (verticesAreInputPoints)
   {
