@@ -24,6 +24,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
@@ -107,37 +108,52 @@ inline bool ScaledTensor(const Tensor& d, Eigen::Matrix3d& s, int& e)
 // The lockstep step, chosen at run time: with FMA where the CPU has AVX2 and FMA and the
 // compiler built DTISpiralCurlWarmStepFma.cxx; else AVX2 or SSE2 without FMA, which give the
 // same bits as each other (no FMA, sums in a fixed order). Both WarmEigenSystem and
-// FiberEigenSystems call this one, so they agree bit for bit on any machine.
+// FiberEigenSystems call this one, so they agree bit for bit on any machine; UseWarmStep
+// changes it for tests.
 void StepLanesDefault(warm::Lanes& x)
 {
   warm::StepLanes(x);
 }
+using StepFunction = void (*)(warm::Lanes&);
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 __attribute__((target("avx2"))) void StepLanesAvx2(warm::Lanes& x)
 {
   warm::StepLanes(x);
 }
-using StepFunction = void (*)(warm::Lanes&);
-StepFunction ChooseStep()
+// The build of `step`, or null where the CPU or this build lacks it.
+StepFunction StepOf(WarmStep step)
 {
   __builtin_cpu_init();
-  if (warm::kStepLanesFma && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    return warm::kStepLanesFma;
-  if (__builtin_cpu_supports("avx2"))
-    return &StepLanesAvx2;
-  return &StepLanesDefault;
-}
-inline void Step(warm::Lanes& x)
-{
-  static const StepFunction step = ChooseStep();
-  step(x);
+  const bool avx2 = __builtin_cpu_supports("avx2");
+  const bool fma = warm::kStepLanesFma && avx2 && __builtin_cpu_supports("fma");
+  switch (step)
+  {
+    case WarmStep::Fastest:
+      return fma ? warm::kStepLanesFma : avx2 ? &StepLanesAvx2 : &StepLanesDefault;
+    case WarmStep::Sse2:
+      return &StepLanesDefault;
+    case WarmStep::Avx2:
+      return avx2 ? &StepLanesAvx2 : nullptr;
+    case WarmStep::Fma:
+      return fma ? warm::kStepLanesFma : nullptr;
+  }
+  return nullptr;
 }
 #else
-inline void Step(warm::Lanes& x)
+StepFunction StepOf(WarmStep step)
 {
-  StepLanesDefault(x);
+  return step == WarmStep::Fastest || step == WarmStep::Sse2 ? &StepLanesDefault : nullptr;
 }
 #endif
+std::atomic<StepFunction>& CurrentStep()
+{
+  static std::atomic<StepFunction> step(StepOf(WarmStep::Fastest));
+  return step;
+}
+inline void Step(warm::Lanes& x)
+{
+  CurrentStep().load(std::memory_order_relaxed)(x);
+}
 using warm::kVectorLanes;
 using warm::Lanes;
 using warm::Vd;
@@ -256,6 +272,16 @@ EigenSystem WarmEigenSystem(const Tensor& d, WarmFrame& warm)
   }
   Remember(d, out, warm);
   return out;
+}
+
+bool UseWarmStep(WarmStep step)
+{
+  const StepFunction f = StepOf(step);
+  if (f)
+  {
+    CurrentStep().store(f);
+  }
+  return f != nullptr;
 }
 
 int WarmLanes(std::int64_t m)

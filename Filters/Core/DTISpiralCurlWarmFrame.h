@@ -64,6 +64,22 @@ struct WarmFrame
   std::int64_t stepCount = 0;
 };
 
+/// The builds of the lockstep step (DTISpiralCurlWarmStep.h). Sse2 and Avx2 (no FMA) give the
+/// same bits; Fma (AVX2 with fused multiply-adds) differs from them in the last bits, within
+/// the same error bounds. By default the fastest the CPU has runs.
+enum class WarmStep
+{
+  Fastest,
+  Sse2,
+  Avx2,
+  Fma
+};
+
+/// Makes `step` the build that WarmEigenSystem and FiberEigenSystems use from now on, in the
+/// whole process (for tests and benchmarks: not while other threads are solving). Returns false,
+/// and changes nothing, where the CPU or this build of the library lacks it.
+bool UseWarmStep(WarmStep step);
+
 /// The eigen-analysis of `d` (same result contract as dti::ComputeEigenSystem with the default
 /// solver), warm-started from and updating `warm`.
 EigenSystem WarmEigenSystem(const Tensor& d, WarmFrame& warm);

@@ -348,6 +348,83 @@ TEST(SpiralCurlWarmFrame, BadTensorsDuplicatesAndDeterminism)
   EXPECT_EQ(curl::WarmLanes(32), 2);
 }
 
+// Every build of the lockstep step this CPU can run (SSE2, AVX2, AVX2 with FMA; the fastest is
+// what the filter uses, so the others would otherwise go untested here): each is as accurate as
+// the full solver on tracked fibers, SSE2 and AVX2 agree bit for bit, FMA agrees with them to
+// rounding, and WarmEigenSystem runs the same build as FiberEigenSystems.
+TEST(SpiralCurlWarmFrame, StepBuildsAgree)
+{
+  struct Restore
+  {
+    ~Restore() { curl::UseWarmStep(curl::WarmStep::Fastest); }
+  } restore;
+  std::mt19937_64 rng(11);
+  std::vector<std::vector<Tensor>> fibers;
+  for (int f = 0; f < 40; ++f)
+    fibers.push_back(TrackedFiber(500, 0.05, 0.01, rng));
+  const curl::WarmStep builds[3] = { curl::WarmStep::Sse2, curl::WarmStep::Avx2,
+    curl::WarmStep::Fma };
+  const char* names[3] = { "SSE2", "AVX2", "FMA" };
+  std::vector<std::vector<EigenSystem>> results[3];
+  bool ran[3] = {};
+  for (int b = 0; b < 3; ++b)
+  {
+    ran[b] = curl::UseWarmStep(builds[b]);
+    if (!ran[b])
+      continue;
+    Errors errors;
+    for (const auto& d : fibers)
+    {
+      results[b].push_back(Warm(d));
+      curl::WarmFrame chain; // one run (a fiber of 500 has four: compare the first)
+      for (std::size_t k = 0; k < d.size() / 4; ++k)
+        EXPECT_TRUE(SameBits(curl::WarmEigenSystem(d[k], chain), results[b].back()[k]))
+          << names[b] << " " << k;
+      for (std::size_t k = 0; k < d.size(); ++k)
+      {
+        ExpectContract(results[b].back()[k], names[b]);
+        errors.Add(results[b].back()[k], ExactEigen(d[k]));
+      }
+    }
+    std::printf("%s step: worst angle e1 e2 e3 %.2e %.2e %.2e rad, eigenvalues %.2e\n",
+      names[b], errors.angle[0], errors.angle[1], errors.angle[2], errors.value);
+    EXPECT_LT(errors.angle[0], 1e-15) << names[b];
+    EXPECT_LT(errors.angle[1], 1e-14) << names[b];
+    EXPECT_LT(errors.angle[2], 1e-14) << names[b];
+    EXPECT_LT(errors.value, 4 * DBL_EPSILON) << names[b];
+  }
+  ASSERT_TRUE(ran[0]) << "the SSE2 step is always there";
+  for (int b = 1; b < 3; ++b)
+  {
+    if (!ran[b])
+    {
+      std::printf("%s step: not available on this CPU or build\n", names[b]);
+      continue;
+    }
+    double angle = 0.0, value = 0.0;
+    for (std::size_t f = 0; f < fibers.size(); ++f)
+    {
+      for (std::size_t k = 0; k < fibers[f].size(); ++k)
+      {
+        const EigenSystem& x = results[0][f][k];
+        const EigenSystem& y = results[b][f][k];
+        if (b == 1)
+          EXPECT_TRUE(SameBits(x, y)) << "SSE2 and AVX2 differ at fiber " << f << " vertex " << k;
+        for (int i = 0; i < 3; ++i)
+        {
+          // sin of the angle between the axes (acos of the dot is too coarse near 0)
+          angle = std::max(angle, x.vectors.col(i).cross(y.vectors.col(i)).norm());
+          value = std::max(value, std::abs(x.values[i] - y.values[i]) / std::abs(x.values[0]));
+        }
+      }
+    }
+    std::printf("%s step against SSE2: largest angle %.2e rad, eigenvalue %.2e\n", names[b],
+      angle, value);
+    EXPECT_LT(angle, 2e-14) << names[b];
+    EXPECT_LT(value, 4 * DBL_EPSILON) << names[b];
+  }
+}
+
 // The vectorizable sin / cos of SynthesizeFiber (DTISpiralCurl.h): within ~1 ulp of the exact
 // values over [-kSinCosLimit, kSinCosLimit], near multiples of pi/2 too (absolute error there).
 TEST(SpiralCurlWarmFrame, SinCosWithinAnUlp)
