@@ -3,7 +3,8 @@
 # matplotlib), builds, and runs one of the benchmarks that the reports in docs/ come from:
 #   ./scripts/benchmark.sh eigen      -> docs/eigen-solver-accuracy.md (table printed)
 #   ./scripts/benchmark.sh tracking   -> docs/tracking-accuracy.md and .png (about 10 minutes)
-#   ./scripts/benchmark.sh curl       -> docs/spiral-curl.md speed table (printed)
+#   ./scripts/benchmark.sh curl       -> docs/spiral-curl.md speed table (printed: the filter on
+#                                        three workloads, 2 and 1 threads, then the core)
 #   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
 # Extra arguments go to the benchmark. Run on an idle machine: timings are wall clock.
 . "$(dirname "$0")/common.sh"
@@ -15,7 +16,18 @@ dti_build
 case "$which" in
   eigen) "$DTI_BUILD/bin/BenchEigenSolvers" "$@" ;;
   tracking) /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/tracking_benchmark.py" --build "$DTI_BUILD" "$@" ;;
-  curl) "$DTI_BUILD/bin/BenchSpiralCurl" "$@" ;;
+  curl)
+    fibers="$DTI_BUILD/helix-fibers.bin" # the helix workload's fibers, for the core benchmark
+    for workload in "" "--step 1.0" "--fibers helix --dump $fibers"; do
+      for threads in 2 1; do
+        # shellcheck disable=SC2086 # the workload is several arguments
+        VTK_SMP_BACKEND_IN_USE=STDThread pvpython "$DTI_ROOT/Testing/Python/BenchSpiralCurl.py" \
+          --plugin "$(dti_plugin)" --threads "$threads" $workload "$@"
+      done
+    done
+    for threads in 2 1; do
+      "$DTI_BUILD/bin/BenchSpiralCurl" "$threads" 9 "" "$fibers"
+    done ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
   *) echo "usage: $0 eigen|tracking|curl|rendering [arguments]" >&2; exit 2 ;;
 esac
