@@ -213,11 +213,19 @@ inline bool Start(Lanes& x, int c, const Tensor& d, const WarmFrame& warm, bool 
       x.v[i][c] = warm.vectors(i % 3, i / 3);
     }
   }
-  x.ok[c] = -1;
-  x.unit[c] = -1;
-  x.rho[c] = 0.0;
-  x.l[0][c] = x.l[1][c] = x.l[2][c] = 0.0;
   return true;
+}
+
+// Before a row's steps, on all lanes at once (whole-vector stores, which the step's vector loads
+// can take straight from the store buffer; lane by lane stores would stall them): the per-step
+// flags and estimates reset, and `stepping` the lanes that start.
+inline void ResetRow(Lanes& x, Vm stepping)
+{
+  const Vd zero = {};
+  x.ok = x.unit = Vm{} - 1;
+  x.rho = zero;
+  x.l[0] = x.l[1] = x.l[2] = zero;
+  x.stepping = stepping;
 }
 // Every lane idle on a harmless problem (identity frame, tensor diag(1, 0.5, 0)).
 inline void ResetLanes(Lanes& x)
@@ -252,12 +260,12 @@ EigenSystem WarmEigenSystem(const Tensor& d, WarmFrame& warm)
   {
     return Full(d, warm);
   }
-  x.stepping[0] = -1;
+  ResetRow(x, Vm{ -1, 0, 0, 0 });
   for (int step = 0; step < kWarmMaximumSteps && x.stepping[0]; ++step)
   {
     ++warm.stepCount;
     Step(x);
-    x.stepping[0] = x.ok[0] != 0 && x.rho[0] > kWarmAcceptRatio ? -1 : 0;
+    x.stepping &= x.ok & (x.rho > kWarmAcceptRatio);
   }
   EigenSystem out;
   if (!Finish(x, 0, warm, out))
@@ -315,6 +323,7 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
   for (std::int64_t k = 0; k < run; ++k)
   {
     bool any = false;
+    Vm stepping = {};
     for (int c = 0; c < lanes; ++c)
     {
       const std::int64_t i = begin[c] + k;
@@ -322,28 +331,27 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
       repeated[c] = i < begin[c + 1] && i > begin[c] && SameBits(d[i], d[i - 1]);
       started[c] =
         i < begin[c + 1] && !repeated[c] && Start(x, c, d[i], warm[c], laneHasFrame[c]);
-      x.stepping[c] = started[c] ? -1 : 0;
+      stepping[c] = started[c] ? -1 : 0;
       any = any || started[c];
     }
+    ResetRow(x, stepping);
     // A lane stops where WarmEigenSystem would: the results are the same bit for bit.
     Vd before[9]; // the frames the steps start from (restored if the full solver keeps them)
     for (int v = 0; v < 9; ++v)
     {
       before[v] = x.v[v]; // (not memcpy: GCC makes that a slow `rep movsq`)
     }
+    Vm steps = {};
     for (int step = 0; step < kWarmMaximumSteps && any; ++step)
     {
       Step(x);
-      any = false;
-      for (int c = 0; c < lanes; ++c)
-      {
-        if (x.stepping[c])
-        {
-          ++warm[c].stepCount;
-          x.stepping[c] = x.ok[c] != 0 && x.rho[c] > kWarmAcceptRatio ? -1 : 0;
-          any = any || x.stepping[c] != 0;
-        }
-      }
+      steps -= x.stepping; // +1 on every lane that stepped
+      x.stepping &= x.ok & (x.rho > kWarmAcceptRatio);
+      any = warm::Any(x.stepping);
+    }
+    for (int c = 0; c < lanes; ++c)
+    {
+      warm[c].stepCount += steps[c];
     }
     for (int c = 0; c < lanes; ++c)
     {
