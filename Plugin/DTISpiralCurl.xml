@@ -125,7 +125,7 @@
         <BooleanDomain name="bool" />
         <Documentation>
           Keeps the eigen-analysis of the last input (80 bytes per output vertex), so that
-          changing only Amplitude, Random Phase or Random Seed redraws the curls with about 15
+          changing only Amplitude, Random Phase or Random Seed redraws the curls with about 10
           times less CPU time. The input, the amplitude mapping or Cp Range, or a Frequency or
           Samples Per Turn that changes the resampling, make it analyse again. Off: nothing is
           kept between runs.
