@@ -423,6 +423,7 @@ int vtkDTISpiralCurl::RequestData(
     AdviseHugePages(displacementArray);
     out.displacement = displacementArray->GetPointer(0);
   }
+  vtkSmartPointer<vtkPolyData> skeleton; // the output's lines and carried point arrays
   if (!hit)
   {
     // The previous execution's buffers serve again where they fit: fresh memory costs a page
@@ -442,36 +443,22 @@ int vtkDTISpiralCurl::RequestData(
         AdviseHugePages(key.analysis.get(), sizeof(dti::curl::Analysis) * total);
       }
     }
-    vtkSmartPointer<vtkPolyData> skeleton =
-      this->Analyze(input, tensors, p, verticesAreInputPoints, key, out);
+    skeleton = this->Analyze(input, tensors, p, verticesAreInputPoints, key, out);
     previous.reset();
     if (!skeleton)
     {
       output->Initialize();
       return this->CheckAbort() ? 1 : 0;
     }
-    key.skeleton = skeleton;
     if (this->CacheAnalysis)
     {
+      key.skeleton = skeleton;
       this->Cache.reset(new AnalysisCache(std::move(key)));
-    }
-    else
-    {
-      this->Cache.reset(); // nothing kept
-      output->SetPoints(outPoints);
-      output->SetLines(skeleton->GetLines());
-      output->GetPointData()->ShallowCopy(skeleton->GetPointData());
-      if (out.displacement)
-      {
-        output->GetPointData()->AddArray(displacementArray);
-      }
-      output->GetCellData()->PassData(input->GetCellData());
-      output->GetFieldData()->PassData(input->GetFieldData());
-      return 1;
     }
   }
   else
   {
+    skeleton = this->Cache->skeleton;
     // The curls from the cached analysis: a few ns per vertex.
     AnalysisCache& cached = *this->Cache;
     if (!InBlocks(this, fiberCount, 0.0, 1.0, 5, [&](vtkIdType begin, vtkIdType end) {
@@ -487,10 +474,9 @@ int vtkDTISpiralCurl::RequestData(
       return 1;
     }
   }
-  AnalysisCache& cache = *this->Cache;
   output->SetPoints(outPoints);
-  output->SetLines(cache.skeleton->GetLines());
-  output->GetPointData()->ShallowCopy(cache.skeleton->GetPointData());
+  output->SetLines(skeleton->GetLines());
+  output->GetPointData()->ShallowCopy(skeleton->GetPointData());
   if (out.displacement)
   {
     output->GetPointData()->AddArray(displacementArray);

@@ -324,7 +324,7 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
     segmentLength[j] = length;
     segmentParts[j] = SegmentParts(length, h);
     m += segmentParts[j];
-    direction[j] = length > 0.0 ? DirectionOfLength(step, length) : Vector3::Zero();
+    direction[j] = DirectionOfLength(step, length); // zero for duplicate points
     next[j] = direction[j].isZero() ? next[j + 1] : direction[j];
   }
   const bool resampled = m != n;
