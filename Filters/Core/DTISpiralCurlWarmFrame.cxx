@@ -159,11 +159,11 @@ using warm::Lanes;
 using warm::Vd;
 using warm::Vm;
 
-// The warm result of lane c for the tensor d into `out` if its steps converged (true; else
-// false, and the caller asks the full solver). The carried frame of a converged lane is the lane's own frame (FiberEigenSystems keeps it there;
-// WarmEigenSystem copies it to warm.vectors): its signs may differ from out's, which has the
-// sign convention, and sign flips of the frame change no bit of the next step's result but
-// signs (every operation of a step is odd or even in each vector).
+// The warm result of lane c into `out` if its steps converged (true; else false, and the caller
+// asks the full solver). The carried frame of a converged lane is the lane's own frame
+// (FiberEigenSystems keeps it there; WarmEigenSystem copies it to warm.vectors): its signs may
+// differ from out's, which has the sign convention, and sign flips of the frame change no bit of
+// the next step's result but signs (every operation of a step is odd or even in each vector).
 inline bool Finish(const Lanes& x, int c, WarmFrame& warm, EigenSystem& out)
 {
   const double l0 = x.l[0][c], l1 = x.l[1][c], l2 = x.l[2][c];
@@ -294,7 +294,8 @@ bool UseWarmStep(WarmStep step)
 
 int WarmLanes(std::int64_t m)
 {
-  return static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(kWarmLanes, m / kWarmMinimumRun)));
+  return static_cast<int>(
+    std::max<std::int64_t>(1, std::min<std::int64_t>(kWarmLanes, m / kWarmMinimumRun)));
 }
 
 void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFrame* statistics)

@@ -161,9 +161,11 @@ for r in range(args.repetitions):
     curl.UpdatePipeline()
 vertices = algorithm.GetOutputDataObject(0).GetNumberOfPoints()
 if args.fibers == "helix":
-    print("%d fibers tracked through the helix, %d input vertices" % (count, data.GetNumberOfPoints()))
+    print("%d fibers tracked through the helix, %d input vertices"
+          % (count, data.GetNumberOfPoints()))
 else:
-    print("%s tensors, %.2f mm steps, %d input vertices" % (args.tensors, args.step, count * length))
+    print("%s tensors, %.2f mm steps, %d input vertices"
+          % (args.tensors, args.step, count * length))
 print("| execution | threads | output vertices | median ms | median M vertices/s | "
       "median CPU ns / vertex (all threads) |")
 print("|---|---|---|---|---|---|")
