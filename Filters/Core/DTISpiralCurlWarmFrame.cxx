@@ -227,6 +227,21 @@ inline void ResetRow(Lanes& x, Vm stepping)
   x.l[0] = x.l[1] = x.l[2] = zero;
   x.stepping = stepping;
 }
+
+// The steps of a row: every stepping lane steps until rho <= kWarmAcceptRatio on entry to its
+// last step, a bound breaks, or kWarmMaximumSteps; returns the steps each lane took. (One
+// function for WarmEigenSystem and FiberEigenSystems, whose results must agree bit for bit.)
+inline Vm StepRow(Lanes& x)
+{
+  Vm steps = {};
+  for (int step = 0; step < kWarmMaximumSteps && warm::Any(x.stepping); ++step)
+  {
+    Step(x);
+    steps -= x.stepping; // +1 on every lane that stepped
+    x.stepping &= x.ok & (x.rho > kWarmAcceptRatio);
+  }
+  return steps;
+}
 // Every lane idle on a harmless problem (identity frame, tensor diag(1, 0.5, 0)).
 inline void ResetLanes(Lanes& x)
 {
@@ -261,12 +276,7 @@ EigenSystem WarmEigenSystem(const Tensor& d, WarmFrame& warm)
     return Full(d, warm);
   }
   ResetRow(x, Vm{ -1, 0, 0, 0 });
-  for (int step = 0; step < kWarmMaximumSteps && x.stepping[0]; ++step)
-  {
-    ++warm.stepCount;
-    Step(x);
-    x.stepping &= x.ok & (x.rho > kWarmAcceptRatio);
-  }
+  warm.stepCount += StepRow(x)[0];
   EigenSystem out;
   if (!Finish(x, 0, warm, out))
   {
@@ -323,7 +333,6 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
   }
   for (std::int64_t k = 0; k < run; ++k)
   {
-    bool any = false;
     Vm stepping = {};
     for (int c = 0; c < lanes; ++c)
     {
@@ -333,7 +342,6 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
       started[c] =
         i < begin[c + 1] && !repeated[c] && Start(x, c, d[i], warm[c], laneHasFrame[c]);
       stepping[c] = started[c] ? -1 : 0;
-      any = any || started[c];
     }
     ResetRow(x, stepping);
     // A lane stops where WarmEigenSystem would: the results are the same bit for bit.
@@ -342,14 +350,7 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
     {
       before[v] = x.v[v]; // (not memcpy: GCC makes that a slow `rep movsq`)
     }
-    Vm steps = {};
-    for (int step = 0; step < kWarmMaximumSteps && any; ++step)
-    {
-      Step(x);
-      steps -= x.stepping; // +1 on every lane that stepped
-      x.stepping &= x.ok & (x.rho > kWarmAcceptRatio);
-      any = warm::Any(x.stepping);
-    }
+    const Vm steps = StepRow(x);
     for (int c = 0; c < lanes; ++c)
     {
       warm[c].stepCount += steps[c];
