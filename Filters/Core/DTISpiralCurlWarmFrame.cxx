@@ -229,18 +229,18 @@ inline void ResetRow(Lanes& x, Vm stepping)
 }
 
 // The steps of a row: every stepping lane steps until rho <= kWarmAcceptRatio on entry to its
-// last step, a bound breaks, or kWarmMaximumSteps; returns the steps each lane took. (One
-// function for WarmEigenSystem and FiberEigenSystems, whose results must agree bit for bit.)
-inline Vm StepRow(Lanes& x)
+// last step, a bound breaks, or kWarmMaximumSteps; `steps`: the steps each lane took. (One
+// function for WarmEigenSystem and FiberEigenSystems, whose results must agree bit for bit;
+// an out-parameter, since returning a 32-byte vector draws GCC's ABI note.)
+inline void StepRow(Lanes& x, Vm& steps)
 {
-  Vm steps = {};
+  steps = Vm{};
   for (int step = 0; step < kWarmMaximumSteps && warm::Any(x.stepping); ++step)
   {
     Step(x);
     steps -= x.stepping; // +1 on every lane that stepped
     x.stepping &= x.ok & (x.rho > kWarmAcceptRatio);
   }
-  return steps;
 }
 // Every lane idle on a harmless problem (identity frame, tensor diag(1, 0.5, 0)).
 inline void ResetLanes(Lanes& x)
@@ -276,7 +276,9 @@ EigenSystem WarmEigenSystem(const Tensor& d, WarmFrame& warm)
     return Full(d, warm);
   }
   ResetRow(x, Vm{ -1, 0, 0, 0 });
-  warm.stepCount += StepRow(x)[0];
+  Vm steps;
+  StepRow(x, steps);
+  warm.stepCount += steps[0];
   EigenSystem out;
   if (!Finish(x, 0, warm, out))
   {
@@ -350,7 +352,8 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
     {
       before[v] = x.v[v]; // (not memcpy: GCC makes that a slow `rep movsq`)
     }
-    const Vm steps = StepRow(x);
+    Vm steps;
+    StepRow(x, steps);
     for (int c = 0; c < lanes; ++c)
     {
       warm[c].stepCount += steps[c];
