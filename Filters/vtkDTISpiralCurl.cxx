@@ -47,6 +47,15 @@ struct Scratch
   std::vector<dti::curl::Source> sources;
   std::vector<dti::curl::Analysis> analysis; // one fiber's, when the analysis is not kept
   dti::curl::Workspace workspace;
+
+  // Grows a buffer to n elements; never shrinks it (shrinking and growing again would construct
+  // the elements anew for every fiber).
+  template <typename T>
+  static void Grow(std::vector<T>& v, vtkIdType n)
+  {
+    if (v.size() < static_cast<std::size_t>(n))
+      v.resize(static_cast<std::size_t>(n));
+  }
 };
 
 // Asks the kernel to back the 2 MiB-aligned interior of a fresh, not yet touched buffer with
@@ -127,10 +136,12 @@ struct TupleReader
 using CarryFiberFunction = void (*)(const void* in, void* out, int components,
   const vtkIdType* ids, const dti::curl::Source* sources, vtkIdType start, vtkIdType m);
 
-template <typename T>
-void CarryFiber(const void* in, void* out, int components, const vtkIdType* ids,
+template <typename T, int Components>
+void CarryFiber(const void* in, void* out, int runtimeComponents, const vtkIdType* ids,
   const dti::curl::Source* sources, vtkIdType start, vtkIdType m)
 {
+  // A fixed component count (the common 1, 3 and 9) unrolls the loops over components.
+  const int components = Components > 0 ? Components : runtimeComponents;
   const T* x = static_cast<const T*>(in);
   T* o = static_cast<T*>(out) + start * components;
   for (vtkIdType k = 0; k < m; ++k, o += components)
@@ -154,6 +165,22 @@ void CarryFiber(const void* in, void* out, int components, const vtkIdType* ids,
   }
 }
 
+template <typename T>
+CarryFiberFunction CarryFiberOf(int components)
+{
+  switch (components)
+  {
+    case 1:
+      return &CarryFiber<T, 1>;
+    case 3:
+      return &CarryFiber<T, 3>;
+    case 9:
+      return &CarryFiber<T, 9>;
+    default:
+      return &CarryFiber<T, 0>;
+  }
+}
+
 // The typed carry of `in` into `out` (same type), or null when either is not an AOS array of a
 // numeric type (those take the generic path).
 CarryFiberFunction CarryFunctionOf(vtkAbstractArray* in, vtkAbstractArray* out)
@@ -167,7 +194,7 @@ CarryFiberFunction CarryFunctionOf(vtkAbstractArray* in, vtkAbstractArray* out)
   }
   switch (in->GetDataType())
   {
-    vtkTemplateMacro(return &CarryFiber<VTK_TT>);
+    vtkTemplateMacro(return CarryFiberOf<VTK_TT>(in->GetNumberOfComponents()));
     default:
       return nullptr;
   }
@@ -562,8 +589,8 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
     const vtkIdType* ids = nullptr;
     lines->GetCellAtId(c, n, ids, localIds.Local());
     Scratch& s = localScratch.Local();
-    s.points.resize(static_cast<std::size_t>(n));
-    s.tensors.resize(static_cast<std::size_t>(n));
+    Scratch::Grow(s.points, n);
+    Scratch::Grow(s.tensors, n);
     double buffer[9];
     for (vtkIdType i = 0; i < n; ++i)
     {
@@ -632,11 +659,11 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
           Scratch& s = localScratch.Local();
           const vtkIdType start = offsets[c];
           const vtkIdType m = offsets[c + 1] - start;
-          s.sources.resize(static_cast<std::size_t>(m));
+          Scratch::Grow(s.sources, m);
           dti::curl::Analysis* analysis = cache.analysis.get() + start;
           if (!cache.analysis)
           {
-            s.analysis.resize(static_cast<std::size_t>(m));
+            Scratch::Grow(s.analysis, m);
             analysis = s.analysis.data();
           }
           dti::curl::AnalyzeFiber(p, s.points.data(), s.tensors.data(), n, s.workspace, analysis,

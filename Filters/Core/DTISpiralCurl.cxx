@@ -173,6 +173,70 @@ void CurlFrame(const EigenSystem& es, const Vector3& tangent, CarriedFrame& fram
   frame.e3 = e3;
   frame.valid = true;
 }
+// The bodies of SegmentParts and Amplitudes, inlined into the per-segment and per-vertex
+// loops (out-of-line calls showed in profiles).
+inline std::int64_t PartsOf(double length, double maximumSegmentLength)
+{
+  constexpr double kCap = 1099511627776.0; // 2^40
+  if (!(length > maximumSegmentLength))
+  {
+    return 1; // also NaN lengths: nothing is inserted
+  }
+  const double parts = std::ceil(length / maximumSegmentLength);
+  return parts < kCap ? static_cast<std::int64_t>(parts) : static_cast<std::int64_t>(kCap);
+}
+
+inline bool AmplitudesOf(
+  const Parameters& p, const Vector3& sortedEigenvalues, double& a2, double& a3)
+{
+  a2 = a3 = 0.0;
+  // Eigenvalues clamped at 0 (DTIMeasures.h) and divided by the largest: no overflow for any
+  // finite tensor, no division by zero.
+  const double c1 = std::max(sortedEigenvalues[0], 0.0);
+  if (!(c1 > 0.0) || !std::isfinite(c1))
+  {
+    return false;
+  }
+  const double c2 = std::max(sortedEigenvalues[1], 0.0);
+  const double c3 = std::max(sortedEigenvalues[2], 0.0);
+  double ln2, ln3;
+  if (c1 > 1e-300 && c1 < 1e300)
+  {
+    const double inverse = 1.0 / (c1 + c2 + c3); // c2, c3 <= c1: no overflow
+    ln2 = c2 * inverse;
+    ln3 = c3 * inverse;
+  }
+  else
+  {
+    const double r2 = c2 / c1;
+    const double r3 = c3 / c1;
+    const double sum = 1.0 + r2 + r3;
+    ln2 = r2 / sum;
+    ln3 = r3 / sum;
+  }
+  if (p.mapping == AmplitudeMapping::CpRange)
+  {
+    const double cp = 2.0 * (ln2 - ln3);
+    const double s = std::min(1.0, std::max(0.0, (cp - p.cpLow) / (p.cpHigh - p.cpLow)));
+    a2 = p.amplitude * (ln3 + 0.5 * s);
+  }
+  else
+  {
+    a2 = p.amplitude * ln2;
+  }
+  a3 = p.amplitude * ln3;
+  return true;
+}
+
+// v with at least n elements, never fewer than it had: a workspace vector grown once keeps its
+// elements (resizing down and up again would construct them anew for every fiber).
+template <typename T>
+T* AtLeast(std::vector<T>& v, std::int64_t n)
+{
+  if (v.size() < static_cast<std::size_t>(n))
+    v.resize(static_cast<std::size_t>(n));
+  return v.data();
+}
 } // namespace
 
 std::string CheckParameters(const Parameters& p)
@@ -227,13 +291,7 @@ double MaximumSegmentLength(const Parameters& p)
 
 std::int64_t SegmentParts(double length, double maximumSegmentLength)
 {
-  constexpr double kCap = 1099511627776.0; // 2^40
-  if (!(length > maximumSegmentLength))
-  {
-    return 1; // also NaN lengths: nothing is inserted
-  }
-  const double parts = std::ceil(length / maximumSegmentLength);
-  return parts < kCap ? static_cast<std::int64_t>(parts) : static_cast<std::int64_t>(kCap);
+  return PartsOf(length, maximumSegmentLength);
 }
 
 std::int64_t ResampledCount(const Vector3* points, std::int64_t n, double maximumSegmentLength)
@@ -245,50 +303,14 @@ std::int64_t ResampledCount(const Vector3* points, std::int64_t n, double maximu
   std::int64_t count = 1;
   for (std::int64_t j = 0; j + 1 < n; ++j)
   {
-    count += SegmentParts((points[j + 1] - points[j]).norm(), maximumSegmentLength);
+    count += PartsOf((points[j + 1] - points[j]).norm(), maximumSegmentLength);
   }
   return count;
 }
 
 bool Amplitudes(const Parameters& p, const Vector3& sortedEigenvalues, double& a2, double& a3)
 {
-  a2 = a3 = 0.0;
-  // Eigenvalues clamped at 0 (DTIMeasures.h) and divided by the largest: no overflow for any
-  // finite tensor, no division by zero.
-  const double c1 = std::max(sortedEigenvalues[0], 0.0);
-  if (!(c1 > 0.0) || !std::isfinite(c1))
-  {
-    return false;
-  }
-  const double c2 = std::max(sortedEigenvalues[1], 0.0);
-  const double c3 = std::max(sortedEigenvalues[2], 0.0);
-  double ln2, ln3;
-  if (c1 > 1e-300 && c1 < 1e300)
-  {
-    const double inverse = 1.0 / (c1 + c2 + c3); // c2, c3 <= c1: no overflow
-    ln2 = c2 * inverse;
-    ln3 = c3 * inverse;
-  }
-  else
-  {
-    const double r2 = c2 / c1;
-    const double r3 = c3 / c1;
-    const double sum = 1.0 + r2 + r3;
-    ln2 = r2 / sum;
-    ln3 = r3 / sum;
-  }
-  if (p.mapping == AmplitudeMapping::CpRange)
-  {
-    const double cp = 2.0 * (ln2 - ln3);
-    const double s = std::min(1.0, std::max(0.0, (cp - p.cpLow) / (p.cpHigh - p.cpLow)));
-    a2 = p.amplitude * (ln3 + 0.5 * s);
-  }
-  else
-  {
-    a2 = p.amplitude * ln2;
-  }
-  a3 = p.amplitude * ln3;
-  return true;
+  return AmplitudesOf(p, sortedEigenvalues, a2, a3);
 }
 
 void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tensors,
@@ -304,14 +326,10 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
 
   // Every segment's length, part count and unit direction (zero for duplicate points) and, for
   // every vertex, the direction of the nearest non-degenerate segment at or after it.
-  std::vector<Vector3>& direction = workspace.segmentDirection;
-  std::vector<Vector3>& next = workspace.nextDirection;
-  std::vector<double>& segmentLength = workspace.segmentLength;
-  std::vector<std::int64_t>& segmentParts = workspace.segmentParts;
-  direction.resize(static_cast<std::size_t>(n));
-  next.resize(static_cast<std::size_t>(n));
-  segmentLength.resize(static_cast<std::size_t>(n));
-  segmentParts.resize(static_cast<std::size_t>(n));
+  Vector3* direction = AtLeast(workspace.segmentDirection, n);
+  Vector3* next = AtLeast(workspace.nextDirection, n);
+  double* segmentLength = AtLeast(workspace.segmentLength, n);
+  std::int64_t* segmentParts = AtLeast(workspace.segmentParts, n);
   direction[n - 1] = Vector3::Zero();
   next[n - 1] = Vector3::Zero();
   segmentLength[n - 1] = 0.0;
@@ -322,7 +340,7 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
     const Vector3 step = points[j + 1] - points[j];
     const double length = step.norm();
     segmentLength[j] = length;
-    segmentParts[j] = SegmentParts(length, h);
+    segmentParts[j] = PartsOf(length, h);
     m += segmentParts[j];
     direction[j] = DirectionOfLength(step, length); // zero for duplicate points
     next[j] = direction[j].isZero() ? next[j + 1] : direction[j];
@@ -330,13 +348,8 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
   const bool resampled = m != n;
 
   // 1. Positions, arc lengths and (where resampled) tensors of the curl vertices.
-  std::vector<Tensor>& tensor = workspace.tensor;
-  std::vector<EigenSystem>& eigen = workspace.eigen;
-  if (resampled)
-  {
-    tensor.resize(static_cast<std::size_t>(m));
-  }
-  eigen.resize(static_cast<std::size_t>(m));
+  Tensor* tensor = resampled ? AtLeast(workspace.tensor, m) : nullptr;
+  EigenSystem* eigen = AtLeast(workspace.eigen, m);
   double arc = 0.0; // arc length of F up to vertex j
   std::int64_t k = 0; // curl vertex
   for (std::int64_t j = 0; j < n; ++j)
@@ -364,7 +377,7 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
   }
 
   // 2. The eigen-analysis, warm-started along the fiber (DTISpiralCurlWarmFrame.h).
-  FiberEigenSystems(resampled ? tensor.data() : tensors, m, eigen.data());
+  FiberEigenSystems(resampled ? tensor : tensors, m, eigen);
 
   // 3. Frames made continuous, and amplitudes. The tangent is only needed where e1 is
   // undefined: at an input vertex the sum of the directions of the nearest non-degenerate
@@ -380,7 +393,7 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
       const EigenSystem& es = eigen[k];
       double a2 = 0.0;
       double a3 = 0.0;
-      if (es.Valid() && Amplitudes(unit, es.values, a2, a3))
+      if (es.Valid() && AmplitudesOf(unit, es.values, a2, a3))
       {
         Vector3 tangent = Vector3::Zero();
         if (NeedsTangent(es))
@@ -488,9 +501,9 @@ void FiberCurl(const Parameters& p, std::uint64_t fiberIndex, const Vector3* poi
   const Tensor* tensors, std::int64_t n, Workspace& workspace, const FiberOutput& out)
 {
   const std::int64_t m = ResampledCount(points, n, MaximumSegmentLength(p));
-  workspace.analysis.resize(static_cast<std::size_t>(m));
-  AnalyzeFiber(p, points, tensors, n, workspace, workspace.analysis.data(), out.source);
-  SynthesizeFiber(p, fiberIndex, workspace.analysis.data(), m, out.curl, out.displacement);
+  Analysis* analysis = AtLeast(workspace.analysis, m);
+  AnalyzeFiber(p, points, tensors, n, workspace, analysis, out.source);
+  SynthesizeFiber(p, fiberIndex, analysis, m, out.curl, out.displacement);
 }
 } // namespace curl
 } // namespace dti
