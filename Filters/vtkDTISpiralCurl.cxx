@@ -600,9 +600,9 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
       if (order == dti::ComponentOrder::Vtk9)
       {
         // dti::ReadTensor's Vtk9 case, inlined (an out-of-line call per vertex showed in
-        // profiles): the mean of the two off-diagonal copies, equal copies unchanged.
-        auto mean = [](double a, double b) { return a == b ? a : 0.5 * a + 0.5 * b; };
-        const double xy = mean(v[1], v[3]), xz = mean(v[2], v[6]), yz = mean(v[5], v[7]);
+        // profiles).
+        const double xy = dti::MeanOfCopies(v[1], v[3]), xz = dti::MeanOfCopies(v[2], v[6]),
+                     yz = dti::MeanOfCopies(v[5], v[7]);
         s.tensors[i] << v[0], xy, xz, xy, v[4], yz, xz, yz, v[8];
       }
       else

@@ -36,13 +36,6 @@ const SixLayout* LayoutOf(ComponentOrder order)
   }
   return nullptr;
 }
-
-// Mean of the two off-diagonal copies. Equal copies are returned unchanged (bit-exact round
-// trips); otherwise 0.5 a + 0.5 b, which cannot overflow where (a + b) / 2 would. NaN propagates.
-inline double Symmetrize(double a, double b)
-{
-  return a == b ? a : 0.5 * a + 0.5 * b;
-}
 } // namespace
 
 Tensor ReadTensor(const double* values, ComponentOrder order)
@@ -51,9 +44,9 @@ Tensor ReadTensor(const double* values, ComponentOrder order)
   if (order == ComponentOrder::Vtk9)
   {
     const double* v = values;
-    const double xy = Symmetrize(v[1], v[3]);
-    const double xz = Symmetrize(v[2], v[6]);
-    const double yz = Symmetrize(v[5], v[7]);
+    const double xy = MeanOfCopies(v[1], v[3]);
+    const double xz = MeanOfCopies(v[2], v[6]);
+    const double yz = MeanOfCopies(v[5], v[7]);
     d << v[0], xy, xz, //
       xy, v[4], yz,    //
       xz, yz, v[8];

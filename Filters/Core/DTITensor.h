@@ -15,6 +15,8 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 namespace dti
 {
@@ -34,6 +36,23 @@ enum class ComponentOrder
 constexpr int ComponentCount(ComponentOrder order)
 {
   return order == ComponentOrder::Vtk9 ? 9 : 6;
+}
+
+/// The symmetric entry made from the two off-diagonal copies a, b of a 9-component tensor: a
+/// itself when the copies are equal (bit-exact round trips), else 0.5 a + 0.5 b (which cannot
+/// overflow where (a + b) / 2 would); NaN propagates. Branch-free: copies that differ in their
+/// last bits here and there (products computed in another order) cost no mispredictions.
+inline double MeanOfCopies(double a, double b)
+{
+  const double mean = 0.5 * a + 0.5 * b;
+  std::uint64_t x, m;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&m, &mean, sizeof m);
+  const std::uint64_t keep = std::uint64_t(0) - static_cast<std::uint64_t>(a == b);
+  const std::uint64_t r = (x & keep) | (m & ~keep);
+  double out;
+  std::memcpy(&out, &r, sizeof out);
+  return out;
 }
 
 /// Reads one tensor from `values` laid out in `order`. The result is exactly symmetric.
