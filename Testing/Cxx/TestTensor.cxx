@@ -6,6 +6,7 @@
 #include <array>
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -234,6 +235,30 @@ TEST(Tensor, Vtk9SymmetrizesNonSymmetricInput)
   EXPECT_TRUE(dti::IsFinite(b));
   EXPECT_DOUBLE_EQ(b(0, 1), 0.75 * DBL_MAX);
   EXPECT_DOUBLE_EQ(b(1, 0), 0.75 * DBL_MAX);
+}
+
+TEST(Tensor, MeanOfCopiesKeepsEqualCopiesBitForBit)
+{
+  auto bits = [](double x) {
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+  };
+  // Equal copies come back unchanged, also where 0.5 a + 0.5 a would not (the smallest
+  // subnormal: 0.5 of it rounds to 0) and at the ends of the range; -0 stays -0.
+  const double denormMin = std::numeric_limits<double>::denorm_min();
+  for (double a : { 1.0, -3.25, denormMin, 3 * denormMin, DBL_MAX, -DBL_MAX, -0.0, 1e-310 })
+  {
+    EXPECT_EQ(bits(dti::MeanOfCopies(a, a)), bits(a)) << a;
+  }
+  EXPECT_EQ(dti::MeanOfCopies(1.0, 3.0), 2.0);
+  EXPECT_EQ(dti::MeanOfCopies(DBL_MAX, -DBL_MAX), 0.0);
+  EXPECT_EQ(dti::MeanOfCopies(DBL_MAX, 0.5 * DBL_MAX), 0.75 * DBL_MAX);
+  EXPECT_TRUE(std::isnan(dti::MeanOfCopies(std::nan(""), 1.0)));
+  EXPECT_TRUE(std::isnan(dti::MeanOfCopies(std::nan(""), std::nan(""))));
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(dti::MeanOfCopies(inf, inf), inf);
+  EXPECT_TRUE(std::isnan(dti::MeanOfCopies(inf, -inf)));
 }
 
 TEST(Tensor, WriteSixReadsOnlyTheUpperTriangle)
