@@ -47,15 +47,6 @@ struct Scratch
   std::vector<dti::curl::Source> sources;
   std::vector<dti::curl::Analysis> analysis; // one fiber's, when the analysis is not kept
   dti::curl::Workspace workspace;
-
-  // Grows a buffer to n elements; never shrinks it (shrinking and growing again would construct
-  // the elements anew for every fiber).
-  template <typename T>
-  static void Grow(std::vector<T>& v, vtkIdType n)
-  {
-    if (v.size() < static_cast<std::size_t>(n))
-      v.resize(static_cast<std::size_t>(n));
-  }
 };
 
 // Asks the kernel to back the 2 MiB-aligned interior of a fresh, not yet touched buffer with
@@ -589,8 +580,8 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
     const vtkIdType* ids = nullptr;
     lines->GetCellAtId(c, n, ids, localIds.Local());
     Scratch& s = localScratch.Local();
-    Scratch::Grow(s.points, n);
-    Scratch::Grow(s.tensors, n);
+    dti::curl::Grown(s.points, n);
+    dti::curl::Grown(s.tensors, n);
     double buffer[9];
     for (vtkIdType i = 0; i < n; ++i)
     {
@@ -659,11 +650,11 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
           Scratch& s = localScratch.Local();
           const vtkIdType start = offsets[c];
           const vtkIdType m = offsets[c + 1] - start;
-          Scratch::Grow(s.sources, m);
+          dti::curl::Grown(s.sources, m);
           dti::curl::Analysis* analysis = cache.analysis.get() + start;
           if (!cache.analysis)
           {
-            Scratch::Grow(s.analysis, m);
+            dti::curl::Grown(s.analysis, m);
             analysis = s.analysis.data();
           }
           dti::curl::AnalyzeFiber(p, s.points.data(), s.tensors.data(), n, s.workspace, analysis,

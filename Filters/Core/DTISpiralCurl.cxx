@@ -173,6 +173,7 @@ void CurlFrame(const EigenSystem& es, const Vector3& tangent, CarriedFrame& fram
   frame.e3 = e3;
   frame.valid = true;
 }
+
 // The bodies of SegmentParts and Amplitudes, inlined into the per-segment and per-vertex
 // loops (out-of-line calls showed in profiles).
 inline std::int64_t PartsOf(double length, double maximumSegmentLength)
@@ -226,16 +227,6 @@ inline bool AmplitudesOf(
   }
   a3 = p.amplitude * ln3;
   return true;
-}
-
-// v with at least n elements, never fewer than it had: a workspace vector grown once keeps its
-// elements (resizing down and up again would construct them anew for every fiber).
-template <typename T>
-T* AtLeast(std::vector<T>& v, std::int64_t n)
-{
-  if (v.size() < static_cast<std::size_t>(n))
-    v.resize(static_cast<std::size_t>(n));
-  return v.data();
 }
 } // namespace
 
@@ -326,10 +317,10 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
 
   // Every segment's length, part count and unit direction (zero for duplicate points) and, for
   // every vertex, the direction of the nearest non-degenerate segment at or after it.
-  Vector3* direction = AtLeast(workspace.segmentDirection, n);
-  Vector3* next = AtLeast(workspace.nextDirection, n);
-  double* segmentLength = AtLeast(workspace.segmentLength, n);
-  std::int64_t* segmentParts = AtLeast(workspace.segmentParts, n);
+  Vector3* direction = Grown(workspace.segmentDirection, n);
+  Vector3* next = Grown(workspace.nextDirection, n);
+  double* segmentLength = Grown(workspace.segmentLength, n);
+  std::int64_t* segmentParts = Grown(workspace.segmentParts, n);
   direction[n - 1] = Vector3::Zero();
   next[n - 1] = Vector3::Zero();
   segmentLength[n - 1] = 0.0;
@@ -348,8 +339,8 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
   const bool resampled = m != n;
 
   // 1. Positions, arc lengths and (where resampled) tensors of the curl vertices.
-  Tensor* tensor = resampled ? AtLeast(workspace.tensor, m) : nullptr;
-  EigenSystem* eigen = AtLeast(workspace.eigen, m);
+  Tensor* tensor = resampled ? Grown(workspace.tensor, m) : nullptr;
+  EigenSystem* eigen = Grown(workspace.eigen, m);
   double arc = 0.0; // arc length of F up to vertex j
   std::int64_t k = 0; // curl vertex
   for (std::int64_t j = 0; j < n; ++j)
@@ -501,7 +492,7 @@ void FiberCurl(const Parameters& p, std::uint64_t fiberIndex, const Vector3* poi
   const Tensor* tensors, std::int64_t n, Workspace& workspace, const FiberOutput& out)
 {
   const std::int64_t m = ResampledCount(points, n, MaximumSegmentLength(p));
-  Analysis* analysis = AtLeast(workspace.analysis, m);
+  Analysis* analysis = Grown(workspace.analysis, m);
   AnalyzeFiber(p, points, tensors, n, workspace, analysis, out.source);
   SynthesizeFiber(p, fiberIndex, analysis, m, out.curl, out.displacement);
 }

@@ -136,6 +136,17 @@ struct Analysis
   Vector3 u3;       ///< (a3 / A) e3
 };
 
+/// The data of `v` grown to at least n elements. Never shrinks it: a scratch vector reused from
+/// fiber to fiber keeps its elements (shrinking and growing again would construct them anew for
+/// every fiber).
+template <typename T>
+T* Grown(std::vector<T>& v, std::int64_t n)
+{
+  if (v.size() < static_cast<std::size_t>(n))
+    v.resize(static_cast<std::size_t>(n));
+  return v.data();
+}
+
 /// Reusable scratch space of FiberCurl (one per thread).
 struct Workspace
 {
