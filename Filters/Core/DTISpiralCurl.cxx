@@ -175,7 +175,9 @@ void CurlFrame(const EigenSystem& es, const Vector3& tangent, CarriedFrame& fram
 }
 
 // The bodies of SegmentParts and Amplitudes, inlined into the per-segment and per-vertex
-// loops (out-of-line calls showed in profiles).
+// loops: the exported functions stay calls there (GCC does not inline a function of
+// position-independent code that could be interposed; with -fno-semantic-interposition it still
+// kept Amplitudes a call), and the calls showed in profiles.
 inline std::int64_t PartsOf(double length, double maximumSegmentLength)
 {
   constexpr double kCap = 1099511627776.0; // 2^40
