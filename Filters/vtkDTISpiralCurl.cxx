@@ -1,6 +1,7 @@
 #include "vtkDTISpiralCurl.h"
 
 #include "DTISpiralCurl.h"
+#include "vtkDTIRecycledArrays.h"
 #include "vtkDTITensorArrays.h"
 
 #include <vtkAOSDataArrayTemplate.h>
@@ -22,6 +23,7 @@
 #include <vtkSMPThreadLocalObject.h>
 #include <vtkSMPTools.h>
 #include <vtkSmartPointer.h>
+#include <vtkTypeInt64Array.h>
 
 #include <algorithm>
 #include <cmath>
@@ -238,6 +240,10 @@ bool AllFinite(vtkDataArray* data)
 }
 
 // Blocks of fibers run one after the other, each in parallel: progress and abort in between.
+// Each block is cut into kChunksPerBlock chunks that the threads take in turn (vtkSMPTools'
+// default, 4 per thread, left a thread idle for up to a chunk of ~1 ms at the end of every
+// block, ~10% of the analysis of tracked fibers on 2 threads).
+constexpr vtkIdType kChunksPerBlock = 64;
 template <typename Work>
 bool InBlocks(vtkDTISpiralCurl* self, vtkIdType n, double progressFrom, double progressTo,
   vtkIdType blockCount, Work&& work)
@@ -249,7 +255,8 @@ bool InBlocks(vtkDTISpiralCurl* self, vtkIdType n, double progressFrom, double p
     {
       return false;
     }
-    vtkSMPTools::For(b * n / blocks, (b + 1) * n / blocks, work);
+    const vtkIdType first = b * n / blocks, last = (b + 1) * n / blocks;
+    vtkSMPTools::For(first, last, std::max<vtkIdType>(1, (last - first) / kChunksPerBlock), work);
     self->UpdateProgress(progressFrom + (progressTo - progressFrom) * (b + 1) / blocks);
   }
   return true;
@@ -283,6 +290,7 @@ struct vtkDTISpiralCurl::AnalysisCache
 vtkDTISpiralCurl::~vtkDTISpiralCurl() = default;
 
 vtkDTISpiralCurl::vtkDTISpiralCurl()
+  : Recycled(new dtivtk::RecycledArrays)
 {
   this->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::TENSORS);
@@ -426,20 +434,20 @@ int vtkDTISpiralCurl::RequestData(
   // The output points (and Displacement), filled fiber by fiber: by the analysis itself on a
   // miss (each fiber's curl is made while its analysis is in cache), else from the cache.
   const vtkIdType total = hit ? this->Cache->offsets.back() : key.offsets.back();
+  vtkNew<vtkDoubleArray> doubles; // the class of the new arrays below
   vtkNew<vtkPoints> outPoints;
-  outPoints->SetDataTypeToDouble();
-  outPoints->SetNumberOfPoints(total);
-  AdviseHugePages(outPoints->GetData());
+  vtkSmartPointer<vtkAbstractArray> curlArray = this->Recycled->Take(doubles, 3, total);
+  outPoints->SetData(vtkDoubleArray::SafeDownCast(curlArray));
+  AdviseHugePages(curlArray);
   Output out;
-  out.curl = static_cast<vtkDoubleArray*>(outPoints->GetData())->GetPointer(0);
-  vtkNew<vtkDoubleArray> displacementArray;
+  out.curl = static_cast<vtkDoubleArray*>(curlArray.Get())->GetPointer(0);
+  vtkSmartPointer<vtkAbstractArray> displacementArray;
   if (this->ComputeDisplacement)
   {
+    displacementArray = this->Recycled->Take(doubles, 3, total);
     displacementArray->SetName(kDisplacement);
-    displacementArray->SetNumberOfComponents(3);
-    displacementArray->SetNumberOfTuples(total);
     AdviseHugePages(displacementArray);
-    out.displacement = displacementArray->GetPointer(0);
+    out.displacement = static_cast<vtkDoubleArray*>(displacementArray.Get())->GetPointer(0);
   }
   vtkSmartPointer<vtkPolyData> skeleton; // the output's lines and carried point arrays
   if (!hit)
@@ -447,6 +455,10 @@ int vtkDTISpiralCurl::RequestData(
     // The previous execution's buffers serve again where they fit: fresh memory costs a page
     // fault and the kernel's zeroing of every page on its first touch.
     std::unique_ptr<AnalysisCache> previous = std::move(this->Cache);
+    if (previous)
+    {
+      previous->skeleton = nullptr; // its arrays may serve again (this->Recycled)
+    }
     if (this->CacheAnalysis)
     {
       if (previous && previous->capacity >= total && previous->capacity <= 2 * total + 4096)
@@ -501,7 +513,35 @@ int vtkDTISpiralCurl::RequestData(
   }
   output->GetCellData()->PassData(input->GetCellData());
   output->GetFieldData()->PassData(input->GetFieldData());
+  this->KeepOutputArrays(input, output);
   return 1;
+}
+
+void vtkDTISpiralCurl::KeepOutputArrays(vtkPolyData* input, vtkPolyData* output)
+{
+  // The output's point arrays, points and lines that this filter made (not the input's own,
+  // which pass unchanged when the curl vertices are the input points).
+  vtkPointData* inPD = input->GetPointData();
+  auto isInput = [&](vtkAbstractArray* a) {
+    for (int i = 0; i < inPD->GetNumberOfArrays(); ++i)
+      if (inPD->GetAbstractArray(i) == a)
+        return true;
+    vtkCellArray* lines = input->GetLines();
+    return lines && (lines->GetOffsetsArray() == a || lines->GetConnectivityArray() == a);
+  };
+  this->Recycled->Forget();
+  vtkPointData* outPD = output->GetPointData();
+  std::vector<vtkAbstractArray*> made;
+  for (int i = 0; i < outPD->GetNumberOfArrays(); ++i)
+    made.push_back(outPD->GetAbstractArray(i));
+  made.push_back(output->GetPoints()->GetData());
+  made.push_back(output->GetLines()->GetOffsetsArray());
+  made.push_back(output->GetLines()->GetConnectivityArray());
+  for (vtkAbstractArray* a : made)
+  {
+    if (a && !isInput(a))
+      this->Recycled->Keep(a);
+  }
 }
 
 bool vtkDTISpiralCurl::CountVertices(
@@ -616,11 +656,9 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   {
     Carried k;
     k.in = inPD->GetAbstractArray(a); // an input "Displacement" is replaced by ours, by name
-    k.out.TakeReference(k.in->NewInstance());
+    k.out = this->Recycled->Take(k.in, k.in->GetNumberOfComponents(), total);
     k.out->SetName(k.in->GetName());
-    k.out->SetNumberOfComponents(k.in->GetNumberOfComponents());
     k.out->CopyComponentNames(k.in);
-    k.out->SetNumberOfTuples(total);
     if (vtkDataArray::SafeDownCast(k.in) && !vtkBitArray::SafeDownCast(k.in))
     {
       k.inData = vtkDataArray::SafeDownCast(k.in);
@@ -715,13 +753,16 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   }
   else
   {
-    vtkNew<vtkIdTypeArray> cellOffsets;
-    cellOffsets->SetNumberOfTuples(fiberCount + 1);
+    // The cell array's own storage type (64-bit ids), which it takes without a conversion.
+    vtkNew<vtkTypeInt64Array> ids;
+    const vtkSmartPointer<vtkAbstractArray> offsetsArray =
+      this->Recycled->Take(ids, 1, fiberCount + 1);
+    const vtkSmartPointer<vtkAbstractArray> connectivityArray = this->Recycled->Take(ids, 1, total);
+    auto* cellOffsets = vtkTypeInt64Array::SafeDownCast(offsetsArray);
+    auto* connectivity = vtkTypeInt64Array::SafeDownCast(connectivityArray);
     std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
-    vtkNew<vtkIdTypeArray> connectivity;
-    connectivity->SetNumberOfTuples(total);
     AdviseHugePages(connectivity);
-    vtkIdType* connectivityIds = connectivity->GetPointer(0);
+    vtkTypeInt64* connectivityIds = connectivity->GetPointer(0);
     vtkSMPTools::For(0, total, [&](vtkIdType begin, vtkIdType end) {
       for (vtkIdType k = begin; k < end; ++k)
         connectivityIds[k] = k;
