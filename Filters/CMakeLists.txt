@@ -9,7 +9,6 @@ vtk_module_add_module(DTIFibers::Filters
   HEADERS
     vtkDTIParallel.h
   PRIVATE_CLASSES
-    vtkDTIRecycledArrays
     vtkDTITensorArrays)
 vtk_module_link(DTIFibers::Filters PRIVATE DTICore)
 # vtkDTINrrdReader parses NRRD with Teem's nrrd library (Debian libteem-dev). Found by hand:

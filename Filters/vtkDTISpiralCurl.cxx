@@ -1,7 +1,6 @@
 #include "vtkDTISpiralCurl.h"
 
 #include "DTISpiralCurl.h"
-#include "vtkDTIRecycledArrays.h"
 #include "vtkDTITensorArrays.h"
 
 #include <vtkAOSDataArrayTemplate.h>
@@ -23,7 +22,6 @@
 #include <vtkSMPThreadLocalObject.h>
 #include <vtkSMPTools.h>
 #include <vtkSmartPointer.h>
-#include <vtkTypeInt64Array.h>
 
 #include <algorithm>
 #include <cmath>
@@ -242,7 +240,8 @@ bool AllFinite(vtkDataArray* data)
 // Blocks of fibers run one after the other, each in parallel: progress and abort in between.
 // Each block is cut into kChunksPerBlock chunks that the threads take in turn (vtkSMPTools'
 // default, 4 per thread, left a thread idle for up to a chunk of ~1 ms at the end of every
-// block, ~10% of the analysis of tracked fibers on 2 threads).
+// block: 7-10 ms of idle per thread in the 65-80 ms analysis of the helix fibers on 2 threads,
+// 3 ms with 64 chunks).
 constexpr vtkIdType kChunksPerBlock = 64;
 template <typename Work>
 bool InBlocks(vtkDTISpiralCurl* self, vtkIdType n, double progressFrom, double progressTo,
@@ -290,7 +289,6 @@ struct vtkDTISpiralCurl::AnalysisCache
 vtkDTISpiralCurl::~vtkDTISpiralCurl() = default;
 
 vtkDTISpiralCurl::vtkDTISpiralCurl()
-  : Recycled(new dtivtk::RecycledArrays)
 {
   this->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::TENSORS);
@@ -434,20 +432,20 @@ int vtkDTISpiralCurl::RequestData(
   // The output points (and Displacement), filled fiber by fiber: by the analysis itself on a
   // miss (each fiber's curl is made while its analysis is in cache), else from the cache.
   const vtkIdType total = hit ? this->Cache->offsets.back() : key.offsets.back();
-  vtkNew<vtkDoubleArray> doubles; // the class of the new arrays below
   vtkNew<vtkPoints> outPoints;
-  vtkSmartPointer<vtkAbstractArray> curlArray = this->Recycled->Take(doubles, 3, total);
-  outPoints->SetData(vtkDoubleArray::SafeDownCast(curlArray));
-  AdviseHugePages(curlArray);
+  outPoints->SetDataTypeToDouble();
+  outPoints->SetNumberOfPoints(total);
+  AdviseHugePages(outPoints->GetData());
   Output out;
-  out.curl = static_cast<vtkDoubleArray*>(curlArray.Get())->GetPointer(0);
-  vtkSmartPointer<vtkAbstractArray> displacementArray;
+  out.curl = static_cast<vtkDoubleArray*>(outPoints->GetData())->GetPointer(0);
+  vtkNew<vtkDoubleArray> displacementArray;
   if (this->ComputeDisplacement)
   {
-    displacementArray = this->Recycled->Take(doubles, 3, total);
     displacementArray->SetName(kDisplacement);
+    displacementArray->SetNumberOfComponents(3);
+    displacementArray->SetNumberOfTuples(total);
     AdviseHugePages(displacementArray);
-    out.displacement = static_cast<vtkDoubleArray*>(displacementArray.Get())->GetPointer(0);
+    out.displacement = displacementArray->GetPointer(0);
   }
   vtkSmartPointer<vtkPolyData> skeleton; // the output's lines and carried point arrays
   if (!hit)
@@ -455,10 +453,6 @@ int vtkDTISpiralCurl::RequestData(
     // The previous execution's buffers serve again where they fit: fresh memory costs a page
     // fault and the kernel's zeroing of every page on its first touch.
     std::unique_ptr<AnalysisCache> previous = std::move(this->Cache);
-    if (previous)
-    {
-      previous->skeleton = nullptr; // its arrays may serve again (this->Recycled)
-    }
     if (this->CacheAnalysis)
     {
       if (previous && previous->capacity >= total && previous->capacity <= 2 * total + 4096)
@@ -513,35 +507,7 @@ int vtkDTISpiralCurl::RequestData(
   }
   output->GetCellData()->PassData(input->GetCellData());
   output->GetFieldData()->PassData(input->GetFieldData());
-  this->KeepOutputArrays(input, output);
   return 1;
-}
-
-void vtkDTISpiralCurl::KeepOutputArrays(vtkPolyData* input, vtkPolyData* output)
-{
-  // The output's point arrays, points and lines that this filter made (not the input's own,
-  // which pass unchanged when the curl vertices are the input points).
-  vtkPointData* inPD = input->GetPointData();
-  auto isInput = [&](vtkAbstractArray* a) {
-    for (int i = 0; i < inPD->GetNumberOfArrays(); ++i)
-      if (inPD->GetAbstractArray(i) == a)
-        return true;
-    vtkCellArray* lines = input->GetLines();
-    return lines && (lines->GetOffsetsArray() == a || lines->GetConnectivityArray() == a);
-  };
-  this->Recycled->Forget();
-  vtkPointData* outPD = output->GetPointData();
-  std::vector<vtkAbstractArray*> made;
-  for (int i = 0; i < outPD->GetNumberOfArrays(); ++i)
-    made.push_back(outPD->GetAbstractArray(i));
-  made.push_back(output->GetPoints()->GetData());
-  made.push_back(output->GetLines()->GetOffsetsArray());
-  made.push_back(output->GetLines()->GetConnectivityArray());
-  for (vtkAbstractArray* a : made)
-  {
-    if (a && !isInput(a))
-      this->Recycled->Keep(a);
-  }
 }
 
 bool vtkDTISpiralCurl::CountVertices(
@@ -656,9 +622,11 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   {
     Carried k;
     k.in = inPD->GetAbstractArray(a); // an input "Displacement" is replaced by ours, by name
-    k.out = this->Recycled->Take(k.in, k.in->GetNumberOfComponents(), total);
+    k.out.TakeReference(k.in->NewInstance());
     k.out->SetName(k.in->GetName());
+    k.out->SetNumberOfComponents(k.in->GetNumberOfComponents());
     k.out->CopyComponentNames(k.in);
+    k.out->SetNumberOfTuples(total);
     if (vtkDataArray::SafeDownCast(k.in) && !vtkBitArray::SafeDownCast(k.in))
     {
       k.inData = vtkDataArray::SafeDownCast(k.in);
@@ -753,16 +721,13 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   }
   else
   {
-    // The cell array's own storage type (64-bit ids), which it takes without a conversion.
-    vtkNew<vtkTypeInt64Array> ids;
-    const vtkSmartPointer<vtkAbstractArray> offsetsArray =
-      this->Recycled->Take(ids, 1, fiberCount + 1);
-    const vtkSmartPointer<vtkAbstractArray> connectivityArray = this->Recycled->Take(ids, 1, total);
-    auto* cellOffsets = vtkTypeInt64Array::SafeDownCast(offsetsArray);
-    auto* connectivity = vtkTypeInt64Array::SafeDownCast(connectivityArray);
+    vtkNew<vtkIdTypeArray> cellOffsets;
+    cellOffsets->SetNumberOfTuples(fiberCount + 1);
     std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
+    vtkNew<vtkIdTypeArray> connectivity;
+    connectivity->SetNumberOfTuples(total);
     AdviseHugePages(connectivity);
-    vtkTypeInt64* connectivityIds = connectivity->GetPointer(0);
+    vtkIdType* connectivityIds = connectivity->GetPointer(0);
     vtkSMPTools::For(0, total, [&](vtkIdType begin, vtkIdType end) {
       for (vtkIdType k = begin; k < end; ++k)
         connectivityIds[k] = k;

@@ -41,10 +41,6 @@ namespace curl
 struct Parameters;
 }
 }
-namespace dtivtk
-{
-class RecycledArrays;
-}
 
 class DTIFIBERSFILTERS_EXPORT vtkDTISpiralCurl : public vtkPolyDataAlgorithm
 {
@@ -154,9 +150,6 @@ private:
 
   struct AnalysisCache;
   std::unique_ptr<AnalysisCache> Cache;
-  // The arrays of the last output that this filter made, whose memory the next execution
-  // writes into where nobody else holds them (vtkDTIRecycledArrays.h).
-  std::unique_ptr<dtivtk::RecycledArrays> Recycled;
 
   // Where each fiber starts in the output for the longest segment h (offsets has one entry per
   // fiber and the total at the end), and whether the output vertices are exactly the input
@@ -164,9 +157,6 @@ private:
   // abort.
   bool CountVertices(vtkPolyData* input, double h, std::vector<vtkIdType>& offsets,
     bool& verticesAreInputPoints);
-
-  // Keeps the arrays of `output` that this execution made (not the input's) for the next one.
-  void KeepOutputArrays(vtkPolyData* input, vtkPolyData* output);
 
   struct Output;
   // Resampling, eigen-analysis and carried arrays of `input` into `cache` (its offsets are set;
