@@ -51,8 +51,19 @@ inline void Remember(const Tensor& d, const EigenSystem& es, WarmFrame& warm)
 }
 
 // True when a and b are bit for bit the same tensor (inline: a memcmp call per vertex showed).
+// Along a fiber the first entries nearly always differ: that one comparison answers (a
+// well-predicted branch), instead of all nine entries of both tensors loaded and compared for
+// every lane of every row (lockstep time / full-solver time on the helix fibers 0.397 against
+// 0.438, four interleaved rounds).
 inline bool SameBits(const Tensor& a, const Tensor& b)
 {
+  std::uint64_t a0, b0;
+  std::memcpy(&a0, a.data(), sizeof a0);
+  std::memcpy(&b0, b.data(), sizeof b0);
+  if (a0 != b0)
+  {
+    return false;
+  }
   std::uint64_t x[9], y[9];
   std::memcpy(x, a.data(), sizeof x);
   std::memcpy(y, b.data(), sizeof y);
