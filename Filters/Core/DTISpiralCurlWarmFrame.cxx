@@ -53,8 +53,8 @@ inline void Remember(const Tensor& d, const EigenSystem& es, WarmFrame& warm)
 // True when a and b are bit for bit the same tensor (inline: a memcmp call per vertex showed).
 // Along a fiber the first entries nearly always differ: that one comparison answers (a
 // well-predicted branch), instead of all nine entries of both tensors loaded and compared for
-// every lane of every row (lockstep time / full-solver time on the helix fibers 0.397 against
-// 0.438, four interleaved rounds).
+// every lane of every row (lockstep time / full-solver time on the helix fibers 0.409 against
+// 0.431, four interleaved rounds; docs/spiral-curl.md, item 14).
 inline bool SameBits(const Tensor& a, const Tensor& b)
 {
   std::uint64_t a0, b0;
