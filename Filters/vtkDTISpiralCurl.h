@@ -115,9 +115,9 @@ public:
   /// Keeps the eigen-analysis of the last input (80 bytes per output vertex) so that changing
   /// only Amplitude, RandomPhase or RandomSeed recomputes the curls without it (about 10 times
   /// less CPU time than a first execution, docs/spiral-curl.md). The cache is keyed on the
-  /// input's and the tensor array's modification times, the amplitude mapping and cp range, and the resampling (a new Frequency
-  /// or SamplesPerTurn that resamples the fibers alike, e.g. dense fibers, keeps it). Off:
-  /// nothing is kept. Default on.
+  /// input's and the tensor array's modification times, the amplitude mapping and cp range, and
+  /// the resampling (a new Frequency or SamplesPerTurn that resamples the fibers alike, e.g.
+  /// dense fibers, keeps it). Off: nothing is kept. Default on.
   vtkSetMacro(CacheAnalysis, bool);
   vtkGetMacro(CacheAnalysis, bool);
   vtkBooleanMacro(CacheAnalysis, bool);

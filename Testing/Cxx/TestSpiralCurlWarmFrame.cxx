@@ -90,7 +90,8 @@ void ExpectContract(const EigenSystem& es, const char* what)
   EXPECT_GE(es.values[1], es.values[2]) << what;
   const Eigen::Matrix3d& v = es.vectors;
   // 16 eps: the full solver's own results reach 8 eps (its Iterative path, near degeneracy).
-  EXPECT_LT((v.transpose() * v - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 16 * DBL_EPSILON)
+  EXPECT_LT(
+    (v.transpose() * v - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 16 * DBL_EPSILON)
     << what;
   EXPECT_NEAR(v.determinant(), 1.0, 16 * DBL_EPSILON) << what;
   EXPECT_LT((v.col(2) - v.col(0).cross(v.col(1))).cwiseAbs().maxCoeff(), 4 * DBL_EPSILON) << what;
@@ -125,7 +126,8 @@ struct Errors
         gap = std::min(gap, x.values[i] - x.values[i + 1]);
       scaledAngle = std::max(scaledAngle, static_cast<double>(a * gap / scale) / DBL_EPSILON);
       value = std::max(value,
-        static_cast<double>(std::abs(static_cast<long double>(es.values[i]) - x.values[i]) / scale));
+        static_cast<double>(
+          std::abs(static_cast<long double>(es.values[i]) - x.values[i]) / scale));
     }
   }
 };
@@ -168,7 +170,8 @@ TEST(SpiralCurlWarmFrame, TrackedFibersAsAccurateAsFullSolver)
   std::printf("tracked fibers: warm on %.2f%% of 100000 vertices, %.2f steps per vertex\n"
               "  worst angle e1 e2 e3 (rad): warm %.2e %.2e %.2e, full solver %.2e %.2e %.2e\n"
               "  worst eigenvalue error / max|l|: warm %.2e, full solver %.2e\n",
-    100 * share, static_cast<double>(statistics.stepCount) / (statistics.warmCount + statistics.fullCount),
+    100 * share,
+    static_cast<double>(statistics.stepCount) / (statistics.warmCount + statistics.fullCount),
     warm.angle[0], warm.angle[1], warm.angle[2], full.angle[0], full.angle[1], full.angle[2],
     warm.value, full.value);
   EXPECT_GT(share, 0.95);
@@ -287,7 +290,8 @@ TEST(SpiralCurlWarmFrame, JumpsAndSwapsFallBackToTheFullSolver)
   EXPECT_LT(jumped.value, 8 * DBL_EPSILON);
 
   // l2 and l3 cross: (1, 0.5 + x, 0.5 - x) with x from 0.2 to -0.2 along a fixed frame.
-  const Eigen::Matrix3d frame = Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d frame =
+    Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
   std::vector<Tensor> swap;
   for (int k = 0; k < 200; ++k)
   {
