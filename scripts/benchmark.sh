@@ -5,6 +5,8 @@
 #   ./scripts/benchmark.sh tracking   -> docs/tracking-accuracy.md and .png (about 10 minutes)
 #   ./scripts/benchmark.sh curl       -> docs/spiral-curl.md speed table (printed: the filter on
 #                                        three workloads, 2 and 1 threads, then the core)
+#   ./scripts/benchmark.sh curl-sampling -> docs/spiral-curl.md SamplesPerTurn table (printed)
+#                                        and docs/spiral-curl-sampling.png
 #   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
 # Extra arguments go to the benchmark. Run on an idle machine: timings are wall clock.
 . "$(dirname "$0")/common.sh"
@@ -28,6 +30,9 @@ case "$which" in
     for threads in 2 1; do
       "$DTI_BUILD/bin/BenchSpiralCurl" "$threads" 9 "" "$fibers"
     done ;;
+  curl-sampling)
+    VTK_SMP_BACKEND_IN_USE=STDThread pvpython "$DTI_ROOT/Testing/Benchmarks/curl_sampling.py" \
+      --plugin "$(dti_plugin)" --plot "$DTI_ROOT/docs/spiral-curl-sampling.png" "$@" ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
-  *) echo "usage: $0 eigen|tracking|curl|rendering [arguments]" >&2; exit 2 ;;
+  *) echo "usage: $0 eigen|tracking|curl|curl-sampling|rendering [arguments]" >&2; exit 2 ;;
 esac

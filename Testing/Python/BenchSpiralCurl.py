@@ -40,26 +40,8 @@ simple.LoadPlugin(args.plugin, remote=False, ns=vars(simple))
 vtkSMPTools.SetBackend("STDThread")
 vtkSMPTools.Initialize(args.threads)
 
-def tracked_helix():
-    """Fibers tracked through the helix, with their Tensors, ArcLength and FA point arrays."""
-    import os
-    from vtkmodules.vtkCommonDataModel import vtkPolyData
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Data", "nrrd",
-                        "helix-DTI.nhdr")
-    reader = simple.DTINrrdReader(FileName=path)
-    tracking = simple.DTIFiberTracking(Input=reader, MaskArray="Mask", SeedingMode="Volume",
-                                       StepUnit="Millimetres", StepSize=0.5, SeedsPerVoxel=21)
-    tracking.UpdatePipeline()
-    fibers = vtkPolyData()
-    fibers.DeepCopy(tracking.GetClientSideObject().GetOutputDataObject(0))
-    fibers.GetCellData().Initialize()
-    simple.Delete(tracking)
-    simple.Delete(reader)
-    return fibers
-
-
 if args.fibers == "helix":
-    data = tracked_helix()
+    data = curlfibers.tracked_helix()
     count, length = data.GetNumberOfLines(), data.GetNumberOfPoints() / data.GetNumberOfLines()
 else:
     rng = np.random.default_rng(42)

@@ -1,6 +1,8 @@
 """Fibers for the DTI Spiral Curl tests and the demo: straight polylines along x through a DTI
 Phantom, with the phantom's tensors probed at their vertices (ParaView's Resample With Dataset,
 i.e. vtkProbeFilter: trilinear interpolation of the tensor entries)."""
+import os
+
 import numpy as np
 
 from paraview import simple
@@ -49,3 +51,19 @@ def probed_fibers(phantom, fibers):
     """The fibers with the phantom's 'Tensors' probed at their vertices."""
     lines = producer(polylines(fibers))
     return simple.ResampleWithDataset(SourceDataArrays=phantom, DestinationMesh=lines)
+
+
+def tracked_helix():
+    """Fibers tracked through the helix, with their Tensors, ArcLength and FA point arrays."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Data", "nrrd",
+                        "helix-DTI.nhdr")
+    reader = simple.DTINrrdReader(FileName=path)
+    tracking = simple.DTIFiberTracking(Input=reader, MaskArray="Mask", SeedingMode="Volume",
+                                       StepUnit="Millimetres", StepSize=0.5, SeedsPerVoxel=21)
+    tracking.UpdatePipeline()
+    fibers = vtkPolyData()
+    fibers.DeepCopy(tracking.GetClientSideObject().GetOutputDataObject(0))
+    fibers.GetCellData().Initialize()
+    simple.Delete(tracking)
+    simple.Delete(reader)
+    return fibers
