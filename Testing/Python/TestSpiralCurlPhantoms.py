@@ -108,6 +108,11 @@ check(probe.GetClientSideObject().GetOutputDataObject(0).GetMTime() == probe_tim
       "changing Amplitude and phase leaves the probed fibers untouched")
 check_close("doubling A doubles the amplitude",
             np.max(np.linalg.norm(point_array(after, "Displacement"), axis=1)), A, 2e-2)
+curl.Frequency = 1.5 * W
+check(dtitest.fetch(curl).GetNumberOfPoints() > 0 and
+      probe.GetClientSideObject().GetOutputDataObject(0).GetMTime() == probe_time,
+      "changing Frequency leaves the probed fibers untouched")
+curl.Frequency = W
 
 
 # The cached analysis: reused when only Amplitude / phase / seed change, identical to a fresh
