@@ -7,6 +7,7 @@
 #include <vtkBitArray.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkCompositeDataSet.h>
 #include <vtkDoubleArray.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
@@ -315,10 +316,12 @@ int vtkDTISpiralCurl::RequestData(
   vtkPolyData* input = vtkPolyData::SafeDownCast(inputObject);
   if (!input)
   {
+    const bool composite = vtkCompositeDataSet::SafeDownCast(inputObject) != nullptr;
     vtkErrorMacro("Expected polylines (vtkPolyData) as input, got "
       << (inputObject ? inputObject->GetClassName() : "nothing")
       << ". Fibers from DTI Fiber Tracking or a fiber reader are polylines; other data can be "
-         "converted with Extract Surface.");
+         "converted with "
+      << (composite ? "Merge Blocks followed by Extract Surface." : "Extract Surface."));
     return 0;
   }
 

@@ -8,7 +8,7 @@ import dtitest
 from dtitest import CapturedErrors, check, check_close, point_array
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkMultiBlockDataSet
 
 simple = dtitest.load_plugin()
 
@@ -184,6 +184,9 @@ expect_error("polygons in the input", polygons, "only lines")
 image = vtkImageData()
 image.SetDimensions(2, 2, 2)
 expect_error("image data input", image, "Expected polylines (vtkPolyData)")
+blocks = vtkMultiBlockDataSet()
+blocks.SetBlock(0, good)
+expect_error("multiblock input", blocks, "Merge Blocks followed by Extract Surface")
 nan_points = curlfibers.polylines([np.array([[0, 0, 0], [np.nan, 0, 0.0]])], {"T": np.tile(tensor, (2, 1))})
 expect_error("NaN point", nan_points, "NaN or Inf coordinates")
 for name, value in [("Amplitude", -1.0), ("Amplitude", float("nan")), ("Frequency", 0.0),
