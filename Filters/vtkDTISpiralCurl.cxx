@@ -1,13 +1,16 @@
 #include "vtkDTISpiralCurl.h"
 
 #include "DTISpiralCurl.h"
+#include "vtkDTIParallel.h"
 #include "vtkDTITensorArrays.h"
 
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkBitArray.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
+#include <vtkDemandDrivenPipeline.h>
 #include <vtkDoubleArray.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
@@ -27,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -261,6 +265,18 @@ bool InBlocks(vtkDTISpiralCurl* self, vtkIdType n, double progressFrom, double p
   }
   return true;
 }
+
+// "block 'name' (flat index i)", as ParaView's Multiblock Inspector shows it, for errors.
+std::string BlockName(vtkCompositeDataIterator* it)
+{
+  std::string name = "block";
+  vtkInformation* meta = it->HasCurrentMetaData() ? it->GetCurrentMetaData() : nullptr;
+  if (meta && meta->Has(vtkCompositeDataSet::NAME()))
+  {
+    name += std::string(" '") + meta->Get(vtkCompositeDataSet::NAME()) + "'";
+  }
+  return name + " (flat index " + std::to_string(it->GetCurrentFlatIndex()) + ")";
+}
 } // namespace
 
 // What the analysis of one execution depends on, and its results.
@@ -297,8 +313,46 @@ vtkDTISpiralCurl::vtkDTISpiralCurl()
 
 int vtkDTISpiralCurl::FillInputPortInformation(int, vtkInformation* info)
 {
-  // Any data object, so that a wrong one gets this filter's own explanation, not the pipeline's.
+  // Any data object, so that a wrong one gets this filter's own explanation, not the pipeline's,
+  // and a composite one is taken whole (its fibers numbered across the blocks).
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
+  return 1;
+}
+
+int vtkDTISpiralCurl::FillOutputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkDataObject"); // made by RequestDataObject
+  return 1;
+}
+
+vtkTypeBool vtkDTISpiralCurl::ProcessRequest(
+  vtkInformation* request, vtkInformationVector** in, vtkInformationVector* out)
+{
+  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA_OBJECT()))
+  {
+    return this->RequestDataObject(request, in, out);
+  }
+  return dtivtk::WithThreads([&] { return this->Superclass::ProcessRequest(request, in, out); });
+}
+
+int vtkDTISpiralCurl::RequestDataObject(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkDataObject* output = vtkDataObject::GetData(outInfo);
+  if (vtkCompositeDataSet::SafeDownCast(input))
+  {
+    if (!output || std::strcmp(output->GetClassName(), input->GetClassName()) != 0)
+    {
+      outInfo->Set(
+        vtkDataObject::DATA_OBJECT(), vtkSmartPointer<vtkDataObject>::Take(input->NewInstance()));
+    }
+  }
+  else if (!vtkPolyData::SafeDownCast(output))
+  {
+    outInfo->Set(vtkDataObject::DATA_OBJECT(), vtkSmartPointer<vtkPolyData>::New());
+  }
   return 1;
 }
 
@@ -306,22 +360,26 @@ int vtkDTISpiralCurl::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataObject* inputObject = vtkDataObject::GetData(inputVector[0], 0);
-  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  if (!output)
-  {
-    vtkErrorMacro("Expected a vtkPolyData output.");
-    return 0;
-  }
-  output->Initialize();
+  vtkDataObject* outputObject = vtkDataObject::GetData(outputVector, 0);
+  this->LastExecutionUsedCache = false;
+  auto* compositeInput = vtkCompositeDataSet::SafeDownCast(inputObject);
+  auto* compositeOutput = vtkCompositeDataSet::SafeDownCast(outputObject);
   vtkPolyData* input = vtkPolyData::SafeDownCast(inputObject);
-  if (!input)
+  vtkPolyData* output = vtkPolyData::SafeDownCast(outputObject);
+  if (compositeInput && compositeOutput)
   {
-    const bool composite = vtkCompositeDataSet::SafeDownCast(inputObject) != nullptr;
-    vtkErrorMacro("Expected polylines (vtkPolyData) as input, got "
+    compositeOutput->Initialize();
+  }
+  else if (output)
+  {
+    output->Initialize();
+  }
+  if (!(compositeInput && compositeOutput) && !(input && output))
+  {
+    vtkErrorMacro("Expected polylines (vtkPolyData) or a composite dataset of them as input, got "
       << (inputObject ? inputObject->GetClassName() : "nothing")
       << ". Fibers from DTI Fiber Tracking or a fiber reader are polylines; other data can be "
-         "converted with "
-      << (composite ? "Merge Blocks followed by Extract Surface." : "Extract Surface."));
+         "converted with Extract Surface.");
     return 0;
   }
 
@@ -340,7 +398,67 @@ int vtkDTISpiralCurl::RequestData(
     vtkErrorMacro("Cannot compute spiral curls: " << badParameter << ".");
     return 0;
   }
+  this->ProgressFrom = 0.0;
+  this->ProgressSpan = 1.0;
+  if (input)
+  {
+    this->Caches.resize(1);
+    return this->CurlPolyData(input, output, p, 0, this->Caches[0]);
+  }
 
+  // A composite input: every leaf must be polylines. Progress is shared by fiber count.
+  compositeOutput->CopyStructure(compositeInput);
+  vtkSmartPointer<vtkCompositeDataIterator> it;
+  it.TakeReference(compositeInput->NewIterator());
+  std::vector<vtkPolyData*> leaves;
+  vtkIdType allFibers = 0;
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    auto* polyData = vtkPolyData::SafeDownCast(leaf);
+    if (!polyData)
+    {
+      vtkErrorMacro("The input's " << BlockName(it) << " is a " << leaf->GetClassName()
+                                   << ", expected polylines (vtkPolyData) in every block.");
+      compositeOutput->Initialize();
+      return 0;
+    }
+    leaves.push_back(polyData);
+    allFibers += polyData->GetNumberOfLines();
+  }
+  this->Caches.resize(leaves.size());
+  vtkIdType firstFiber = 0;
+  bool allCached = true;
+  std::size_t k = 0;
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem(), ++k)
+  {
+    const vtkIdType fibers = leaves[k]->GetNumberOfLines();
+    this->ProgressFrom = allFibers > 0 ? double(firstFiber) / allFibers : 0.0;
+    this->ProgressSpan = allFibers > 0 ? double(fibers) / allFibers : 0.0;
+    vtkNew<vtkPolyData> curls;
+    if (!this->CurlPolyData(leaves[k], curls, p, firstFiber, this->Caches[k]))
+    {
+      vtkErrorMacro("(The error above is in the input's " << BlockName(it) << ".)");
+      compositeOutput->Initialize();
+      return 0;
+    }
+    if (this->CheckAbort())
+    {
+      compositeOutput->Initialize();
+      return 1;
+    }
+    allCached = allCached && (fibers == 0 || this->LastExecutionUsedCache);
+    compositeOutput->SetDataSet(it, curls);
+    firstFiber += fibers;
+  }
+  this->LastExecutionUsedCache = allCached && allFibers > 0;
+  return 1;
+}
+
+int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
+  const dti::curl::Parameters& p, vtkIdType firstFiber, std::unique_ptr<AnalysisCache>& cache)
+{
+  this->LastExecutionUsedCache = false;
   const vtkIdType otherCells = input->GetNumberOfVerts() + input->GetNumberOfPolys() +
     input->GetNumberOfStrips();
   if (otherCells > 0)
@@ -358,7 +476,7 @@ int vtkDTISpiralCurl::RequestData(
   }
 
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* tensors = this->GetInputArrayToProcess(0, inputVector, association);
+  vtkDataArray* tensors = this->GetInputArrayToProcess(0, input, association);
   vtkInformation* selection = this->GetInputArrayInformation(0);
   const char* selectedName = selection->Get(vtkDataObject::FIELD_NAME());
   if (!tensors && (!selectedName || !*selectedName))
@@ -409,32 +527,32 @@ int vtkDTISpiralCurl::RequestData(
   key.cpRange[1] = this->CpRange[1];
   if (!this->CacheAnalysis)
   {
-    this->Cache.reset();
+    cache.reset();
   }
   // The same data and h: the same resampling, nothing to count. Otherwise the resampling is
   // known from the positions alone (cheap): equal vertex counts per fiber mean equal parts per
   // segment (every segment's count moves the same way with h), so a new Frequency or
   // SamplesPerTurn that resamples alike keeps the analysis valid.
   key.maximumSegmentLength = h;
-  bool hit = this->Cache && this->Cache->SameKey(key);
+  bool hit = cache && cache->SameKey(key);
   bool verticesAreInputPoints = false;
-  if (!(hit && this->Cache->maximumSegmentLength == h))
+  if (!(hit && cache->maximumSegmentLength == h))
   {
     if (!this->CountVertices(input, h, key.offsets, verticesAreInputPoints))
     {
       return this->CheckAbort() ? 1 : 0;
     }
-    hit = hit && this->Cache->offsets == key.offsets;
+    hit = hit && cache->offsets == key.offsets;
     if (hit)
     {
-      this->Cache->maximumSegmentLength = h;
+      cache->maximumSegmentLength = h;
     }
   }
   this->LastExecutionUsedCache = hit;
 
   // The output points (and Displacement), filled fiber by fiber: by the analysis itself on a
   // miss (each fiber's curl is made while its analysis is in cache), else from the cache.
-  const vtkIdType total = hit ? this->Cache->offsets.back() : key.offsets.back();
+  const vtkIdType total = hit ? cache->offsets.back() : key.offsets.back();
   vtkNew<vtkPoints> outPoints;
   outPoints->SetDataTypeToDouble();
   outPoints->SetNumberOfPoints(total);
@@ -455,7 +573,7 @@ int vtkDTISpiralCurl::RequestData(
   {
     // The previous execution's buffers serve again where they fit: fresh memory costs a page
     // fault and the kernel's zeroing of every page on its first touch.
-    std::unique_ptr<AnalysisCache> previous = std::move(this->Cache);
+    std::unique_ptr<AnalysisCache> previous = std::move(cache);
     if (this->CacheAnalysis)
     {
       if (previous && previous->capacity >= total && previous->capacity <= 2 * total + 4096)
@@ -470,7 +588,7 @@ int vtkDTISpiralCurl::RequestData(
         AdviseHugePages(key.analysis.get(), sizeof(dti::curl::Analysis) * total);
       }
     }
-    skeleton = this->Analyze(input, tensors, p, verticesAreInputPoints, key, out);
+    skeleton = this->Analyze(input, tensors, p, firstFiber, verticesAreInputPoints, key, out);
     previous.reset();
     if (!skeleton)
     {
@@ -480,19 +598,20 @@ int vtkDTISpiralCurl::RequestData(
     if (this->CacheAnalysis)
     {
       key.skeleton = skeleton;
-      this->Cache.reset(new AnalysisCache(std::move(key)));
+      cache.reset(new AnalysisCache(std::move(key)));
     }
   }
   else
   {
-    skeleton = this->Cache->skeleton;
+    skeleton = cache->skeleton;
     // The curls from the cached analysis: a few ns per vertex.
-    AnalysisCache& cached = *this->Cache;
-    if (!InBlocks(this, fiberCount, 0.0, 1.0, 5, [&](vtkIdType begin, vtkIdType end) {
+    AnalysisCache& cached = *cache;
+    if (!InBlocks(this, fiberCount, this->Progress(0.0), this->Progress(1.0), 5,
+          [&](vtkIdType begin, vtkIdType end) {
           for (vtkIdType c = begin; c < end; ++c)
           {
             const vtkIdType start = cached.offsets[c];
-            dti::curl::SynthesizeFiber(p, static_cast<std::uint64_t>(c),
+            dti::curl::SynthesizeFiber(p, static_cast<std::uint64_t>(firstFiber + c),
               cached.analysis.get() + start, cached.offsets[c + 1] - start, out.curl + 3 * start,
               out.displacement ? out.displacement + 3 * start : nullptr);
           }
@@ -526,7 +645,8 @@ bool vtkDTISpiralCurl::CountVertices(
   // consecutively; -1 otherwise. If that holds for all fibers in output order, the output
   // vertices are the input points and the point arrays pass unchanged.
   std::vector<vtkIdType> firstId(static_cast<std::size_t>(fiberCount), -1);
-  if (!InBlocks(this, fiberCount, 0.0, 0.1, 5, [&](vtkIdType begin, vtkIdType end) {
+  if (!InBlocks(this, fiberCount, this->Progress(0.0), this->Progress(0.1), 5,
+        [&](vtkIdType begin, vtkIdType end) {
         double buffer[3];
         for (vtkIdType c = begin; c < end; ++c)
         {
@@ -573,8 +693,8 @@ bool vtkDTISpiralCurl::CountVertices(
 }
 
 vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDataArray* tensors,
-  const dti::curl::Parameters& p, bool verticesAreInputPoints, AnalysisCache& cache,
-  const Output& out)
+  const dti::curl::Parameters& p, vtkIdType firstFiber, bool verticesAreInputPoints,
+  AnalysisCache& cache, const Output& out)
 {
   vtkCellArray* lines = input->GetLines();
   const TupleReader inPoints(input->GetPoints()->GetData());
@@ -651,7 +771,8 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   // 2. The analysis, fiber by fiber: resampling, eigen-analysis, frames, amplitudes, and the
   // fiber's curl right away, while its analysis is in cache. The analysis goes to the cache if
   // one is kept, else to the thread's scratch.
-  if (!InBlocks(this, fiberCount, 0.1, 1.0, 20, [&](vtkIdType begin, vtkIdType end) {
+  if (!InBlocks(this, fiberCount, this->Progress(0.1), this->Progress(1.0), 20,
+        [&](vtkIdType begin, vtkIdType end) {
         for (vtkIdType c = begin; c < end; ++c)
         {
           vtkIdType n = 0;
@@ -668,7 +789,7 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
           }
           dti::curl::AnalyzeFiber(p, s.points.data(), s.tensors.data(), n, s.workspace, analysis,
             carried.empty() ? nullptr : s.sources.data());
-          dti::curl::SynthesizeFiber(p, static_cast<std::uint64_t>(c), analysis, m,
+          dti::curl::SynthesizeFiber(p, static_cast<std::uint64_t>(firstFiber + c), analysis, m,
             out.curl + 3 * start, out.displacement ? out.displacement + 3 * start : nullptr);
           for (const Carried& array : carried)
           {

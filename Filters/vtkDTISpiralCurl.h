@@ -5,7 +5,10 @@
  *
  * Input: vtkPolyData whose lines (polylines or two-point lines) are fibers, with a tensor point
  * array of 9 (row-major) or 6 (XX, YY, ZZ, XY, YZ, XZ) components chosen with
- * SetInputArrayToProcess(0, ...) (default: the active point tensors).
+ * SetInputArrayToProcess(0, ...) (default: the active point tensors); or a composite dataset
+ * (multiblock, partitioned) of such polydata, which gives a composite output of the same
+ * structure, each block's curls made as for a polydata input, the fibers numbered across the
+ * blocks in order (so every fiber gets its own phase) and each block's analysis cached.
  * Output: one polyline per input line, in the same order, through the points
  *
  *   C(t) = F(t) + a2 cos(W t) e2 + a3 sin(W t) e3,
@@ -24,7 +27,6 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
-#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkPolyDataAlgorithm.h>
 
@@ -49,8 +51,11 @@ public:
   vtkTypeMacro(vtkDTISpiralCurl, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
-  vtkDTIThreadedProcessRequestMacro();
+  /// Makes the output a vtkPolyData, or for a composite input a composite dataset of the input's
+  /// type; runs the other passes on threads even where ParaView left vtkSMPTools sequential
+  /// (vtkDTIParallel.h).
+  vtkTypeBool ProcessRequest(
+    vtkInformation* request, vtkInformationVector** in, vtkInformationVector* out) override;
 
   enum AmplitudeMappings
   {
@@ -123,7 +128,8 @@ public:
   vtkBooleanMacro(CacheAnalysis, bool);
   ///@}
 
-  /// Whether the last RequestData reused the cached analysis (for tests and benchmarks).
+  /// Whether the last RequestData reused the cached analysis (of every block, for a composite
+  /// input; for tests and benchmarks).
   vtkGetMacro(LastExecutionUsedCache, bool);
 
 protected:
@@ -131,6 +137,8 @@ protected:
   ~vtkDTISpiralCurl() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
@@ -149,7 +157,19 @@ private:
   bool LastExecutionUsedCache = false;
 
   struct AnalysisCache;
-  std::unique_ptr<AnalysisCache> Cache;
+  std::vector<std::unique_ptr<AnalysisCache>> Caches; // one per input block (one for polydata)
+
+  // The curls of one polydata `input` into `output`, its fibers numbered from `firstFiber`;
+  // progress goes from ProgressFrom to ProgressFrom + ProgressSpan. Returns 0 after an error
+  // (reported), 1 otherwise (also after an abort: check CheckAbort).
+  int CurlPolyData(vtkPolyData* input, vtkPolyData* output, const dti::curl::Parameters& p,
+    vtkIdType firstFiber, std::unique_ptr<AnalysisCache>& cache);
+  double ProgressFrom = 0.0;
+  double ProgressSpan = 1.0;
+  double Progress(double fraction) const
+  {
+    return this->ProgressFrom + this->ProgressSpan * fraction;
+  }
 
   // Where each fiber starts in the output for the longest segment h (offsets has one entry per
   // fiber and the total at the end), and whether the output vertices are exactly the input
@@ -164,6 +184,6 @@ private:
   // fiber), and the curls of `out`. Returns the output's lines and point arrays (the input's own
   // arrays when verticesAreInputPoints), or null after an error or an abort.
   vtkSmartPointer<vtkPolyData> Analyze(vtkPolyData* input, vtkDataArray* tensors,
-    const dti::curl::Parameters& p, bool verticesAreInputPoints, AnalysisCache& cache,
-    const Output& out);
+    const dti::curl::Parameters& p, vtkIdType firstFiber, bool verticesAreInputPoints,
+    AnalysisCache& cache, const Output& out);
 };

@@ -26,7 +26,9 @@
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="point" />
         <Documentation>
-          Fibers as polylines with a tensor point array, e.g. the output of DTI Fiber Tracking.
+          Fibers as polylines with a tensor point array, e.g. the output of DTI Fiber Tracking,
+          or a multiblock / partitioned dataset of them (the output then has the same blocks,
+          the fibers numbered across the blocks for their phases).
         </Documentation>
       </InputProperty>
       <StringVectorProperty name="Tensors" label="Tensors" command="SetInputArrayToProcess"

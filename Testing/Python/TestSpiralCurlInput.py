@@ -1,6 +1,7 @@
 """DTI Spiral Curl on hand-made fibers: per-fiber phases (reproducible, thread-independent),
-no jumps at eigenvector sign flips, carried point and cell arrays, fibers of one and two points,
-duplicate points, NaN tensors, and bad input (clear errors, empty output)."""
+composite (multiblock) input, no jumps at eigenvector sign flips, carried point and cell arrays,
+fibers of one and two points, duplicate points, NaN tensors, and bad input (clear errors, empty
+output)."""
 import numpy as np
 
 import curlfibers
@@ -64,6 +65,43 @@ for threads in (1, 2, 3, 8):
         check(np.array_equal(curve, reference),
               "bit-identical with %d threads (backend %s)" % (threads, vtkSMPTools.GetBackend()))
 vtkSMPTools.Initialize(0)
+
+# A composite input: every block's curls, the fibers numbered across the blocks in order, so a
+# multiblock of two sets of fibers (one nested, beside an empty block) gives the curls of the
+# two sets merged into one polydata; each block keeps its cached analysis.
+first, second = many[:40], many[40:100]
+blocks = vtkMultiBlockDataSet()
+blocks.SetBlock(0, curlfibers.polylines(first, {"T": random_tensors[:40 * 30]}))
+blocks.SetBlock(1, vtkMultiBlockDataSet())
+nested = vtkMultiBlockDataSet()
+nested.SetBlock(0, curlfibers.polylines(second, {"T": random_tensors[40 * 30:100 * 30]}))
+blocks.SetBlock(2, nested)
+proxy = simple.DTISpiralCurl(Input=curlfibers.producer(blocks), Tensors=["POINTS", "T"],
+                             ComputeDisplacement=1, RandomSeed=5)
+proxy.UpdatePipeline()
+out = proxy.GetClientSideObject().GetOutputDataObject(0)
+check(out.IsA("vtkMultiBlockDataSet") and out.GetNumberOfBlocks() == 3 and
+      out.GetBlock(2).IsA("vtkMultiBlockDataSet") and out.GetBlock(1).GetNumberOfBlocks() == 0,
+      "multiblock input: a multiblock output of the same structure")
+leaves = [out.GetBlock(0), out.GetBlock(2).GetBlock(0)]
+merged = curlfibers.polylines(first + second, {"T": random_tensors[:100 * 30]})
+whole = curl_of(merged, RandomSeed=5)[1]
+check(np.array_equal(np.concatenate([coordinates(leaf) for leaf in leaves]), coordinates(whole)) and
+      np.array_equal(np.concatenate([point_array(leaf, "Displacement") for leaf in leaves]),
+                     point_array(whole, "Displacement")),
+      "the blocks' curls are those of the merged fibers, bit for bit (fibers numbered across "
+      "the blocks: the second block's phases are not the first's)")
+lines = [leaf.GetLines().GetOffsetsArray().GetMTime() for leaf in leaves]
+proxy.Amplitude = 3.0
+proxy.UpdatePipeline()
+out = proxy.GetClientSideObject().GetOutputDataObject(0)
+leaves = [out.GetBlock(0), out.GetBlock(2).GetBlock(0)]
+check([leaf.GetLines().GetOffsetsArray().GetMTime() for leaf in leaves] == lines,
+      "new Amplitude: every block's cached analysis reused")
+check_close("new Amplitude: the curls scale (A 2 -> 3)",
+            point_array(leaves[1], "Displacement"),
+            1.5 * point_array(whole, "Displacement")[leaves[0].GetNumberOfPoints():], 1e-12)
+simple.Delete(proxy)
 
 # The tensor frame turns 270 degrees around the fiber, so the solver's e2 sign flips on the
 # way; the curl must not jump.
@@ -186,7 +224,10 @@ image.SetDimensions(2, 2, 2)
 expect_error("image data input", image, "Expected polylines (vtkPolyData)")
 blocks = vtkMultiBlockDataSet()
 blocks.SetBlock(0, good)
-expect_error("multiblock input", blocks, "Merge Blocks followed by Extract Surface")
+blocks.SetBlock(1, image)
+blocks.GetMetaData(1).Set(vtkMultiBlockDataSet.NAME(), "scan")
+expect_error("multiblock input with image data in block 'scan'", blocks,
+             "block 'scan' (flat index 2) is a vtkImageData")
 nan_points = curlfibers.polylines([np.array([[0, 0, 0], [np.nan, 0, 0.0]])], {"T": np.tile(tensor, (2, 1))})
 expect_error("NaN point", nan_points, "NaN or Inf coordinates")
 for name, value in [("Amplitude", -1.0), ("Amplitude", float("nan")), ("Frequency", 0.0),
