@@ -86,7 +86,8 @@ check(out.IsA("vtkMultiBlockDataSet") and out.GetNumberOfBlocks() == 3 and
 leaves = [out.GetBlock(0), out.GetBlock(2).GetBlock(0)]
 merged = curlfibers.polylines(first + second, {"T": random_tensors[:100 * 30]})
 whole = curl_of(merged, RandomSeed=5)[1]
-check(np.array_equal(np.concatenate([coordinates(leaf) for leaf in leaves]), coordinates(whole)) and
+check(np.array_equal(np.concatenate([coordinates(leaf) for leaf in leaves]),
+                     coordinates(whole)) and
       np.array_equal(np.concatenate([point_array(leaf, "Displacement") for leaf in leaves]),
                      point_array(whole, "Displacement")),
       "the blocks' curls are those of the merged fibers, bit for bit (fibers numbered across "

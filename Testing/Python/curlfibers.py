@@ -1,6 +1,7 @@
-"""Fibers for the DTI Spiral Curl tests and the demo: straight polylines along x through a DTI
-Phantom, with the phantom's tensors probed at their vertices (ParaView's Resample With Dataset,
-i.e. vtkProbeFilter: trilinear interpolation of the tensor entries)."""
+"""Fibers for the DTI Spiral Curl tests, benchmarks and the demo: polylines from numpy arrays;
+straight polylines along x through a DTI Phantom, with the phantom's tensors probed at their
+vertices (ParaView's Resample With Dataset, i.e. vtkProbeFilter: trilinear interpolation of the
+tensor entries); the fibers DTI Fiber Tracking gives on SlicerDMRI's helix."""
 import os
 
 import numpy as np
