@@ -8,6 +8,8 @@
 #   ./scripts/benchmark.sh curl-sampling -> docs/spiral-curl.md SamplesPerTurn table (printed)
 #                                        and docs/spiral-curl-sampling.png
 #   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
+#   ./scripts/benchmark.sh shadow-map -> docs/rendering.md shadow map size table (printed) and
+#                                        docs/shadow-map-accuracy.png
 # Extra arguments go to the benchmark. Run on an idle machine: timings are wall clock.
 . "$(dirname "$0")/common.sh"
 DTI_PACKAGES="$DTI_PACKAGES mrtrix3 python3-dipy python3-nibabel python3-matplotlib teem-apps"
@@ -33,6 +35,9 @@ case "$which" in
   curl-sampling)
     VTK_SMP_BACKEND_IN_USE=STDThread pvpython "$DTI_ROOT/Testing/Benchmarks/curl_sampling.py" \
       --plugin "$(dti_plugin)" --plot "$DTI_ROOT/docs/spiral-curl-sampling.png" "$@" ;;
+  shadow-map)
+    dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/shadow_map_accuracy.py" \
+      --plugin "$(dti_plugin)" --plot "$DTI_ROOT/docs/shadow-map-accuracy.png" "$@" ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
-  *) echo "usage: $0 eigen|tracking|curl|curl-sampling|rendering [arguments]" >&2; exit 2 ;;
+  *) echo "usage: $0 eigen|tracking|curl|curl-sampling|rendering|shadow-map [arguments]" >&2; exit 2 ;;
 esac
