@@ -1,7 +1,7 @@
 #!/bin/sh
 # Installs what is missing (the test dependencies plus the peers: MRtrix3, DIPY, Teem,
 # matplotlib), builds, and runs one of the benchmarks that the reports in docs/ come from:
-#   ./scripts/benchmark.sh eigen      -> docs/eigen-solver-accuracy.md (table printed)
+#   ./scripts/benchmark.sh eigen      -> docs/eigen-solver-accuracy.md (table printed) and .png
 #   ./scripts/benchmark.sh tracking   -> docs/tracking-accuracy.md and .png (about 10 minutes)
 #   ./scripts/benchmark.sh curl       -> docs/spiral-curl.md speed table (printed: the filter on
 #                                        three workloads, 2 and 1 threads, then the core)
@@ -18,7 +18,10 @@ which=${1:-}
 dti_install_dependencies
 dti_build
 case "$which" in
-  eigen) "$DTI_BUILD/bin/BenchEigenSolvers" "$@" ;;
+  eigen)
+    "$DTI_BUILD/bin/BenchEigenSolvers" "$@" | tee "$DTI_BUILD/eigen-solvers.md"
+    /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/eigen_solver_plot.py" \
+      "$DTI_ROOT/docs/eigen-solver-accuracy.png" < "$DTI_BUILD/eigen-solvers.md" ;;
   tracking) /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/tracking_benchmark.py" --build "$DTI_BUILD" "$@" ;;
   curl)
     fibers="$DTI_BUILD/helix-fibers.bin" # the helix workload's fibers, for the core benchmark
