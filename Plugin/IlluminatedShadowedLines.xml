@@ -234,8 +234,10 @@
         <IntRangeDomain name="range" min="256" max="16384" />
         <Documentation>
           Texels per side of the square shadow map (the paper: up to 4096). Larger maps give
-          sharper shadow edges at the same place; memory is 12 bytes per texel. Clamped to the
-          GL's maximum texture size.
+          sharper shadow edges at the same place, up to about 1.5-3 texels per view pixel across
+          the data's bounding sphere (beyond, edges are as sharp as the view's pixels and the map
+          only costs memory and time; docs/rendering.md); memory is 12 bytes per texel. Clamped
+          to the GL's maximum texture size.
         </Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
