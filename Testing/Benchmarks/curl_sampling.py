@@ -73,12 +73,16 @@ def curl_of(data, samples):
     return source, curl
 
 
-def curves(source, curl):
-    """Per fiber of the curl's output: (arc lengths S, points)."""
+def curves_of(data, samples):
+    """Per fiber of the curls of `data`: (arc lengths S, points)."""
+    source, curl = curl_of(data, samples)
     out = curl.GetClientSideObject().GetOutputDataObject(0)
     points = vtk_to_numpy(out.GetPoints().GetData()).astype(np.float64)
     s = vtk_to_numpy(out.GetPointData().GetArray("S")).astype(np.float64)
-    return [(s[ids], points[ids]) for ids in fiber_lists(out)], out.GetNumberOfPoints()
+    found = [(s[ids], points[ids]) for ids in fiber_lists(out)]
+    simple.Delete(curl)
+    simple.Delete(source)
+    return found
 
 
 def distances(coarse, reference):
@@ -117,7 +121,7 @@ def execution_seconds(source, curl, data):
 tracked = curlfibers.tracked_helix()
 everything = with_arc_length(tracked)
 subset = with_arc_length(tracked, every=20)
-reference, _ = curves(*curl_of(subset, REFERENCE))
+reference = curves_of(subset, REFERENCE)
 turn = 2 * np.pi / args.frequency
 print("%d fibers tracked through the helix (%d input vertices, 0.5 mm steps: %.1f per turn of "
       "%.2f mm); errors on %d of them; A = %g mm, W = %g rad/mm, %d threads"
@@ -128,8 +132,7 @@ print("| SamplesPerTurn | output vertices | ms (median) | M vertices/s | error (
 print("|---|---|---|---|---|---|---|---|")
 rows = []
 for n in SAMPLES:
-    coarse, _ = curves(*curl_of(subset, n))
-    d = distances(coarse, reference)
+    d = distances(curves_of(subset, n), reference)
     source, curl = curl_of(everything, n)
     seconds = execution_seconds(source, curl, everything)
     vertices = curl.GetClientSideObject().GetOutputDataObject(0).GetNumberOfPoints()

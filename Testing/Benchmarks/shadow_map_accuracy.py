@@ -63,6 +63,9 @@ def crossings(profile, level):
     window = np.where(np.abs(xs - SHADOW_X) < 3 * SHADOW_WIDTH)[0]
     p, x = profile[window], xs[window]
     below = p < level
+    if not below.any() or below[0] or below[-1]:
+        raise RuntimeError("no shadow inside the window around x = %.2f mm at level %.3f: the "
+                           "measurement does not apply" % (SHADOW_X, level))
     fall = np.argmax(below)                         # first column below the level
     rise = len(below) - 1 - np.argmax(below[::-1])  # last column below it
 
