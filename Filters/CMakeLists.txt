@@ -9,7 +9,8 @@ vtk_module_add_module(DTIFibers::Filters
   HEADERS
     vtkDTIParallel.h
   PRIVATE_CLASSES
-    vtkDTITensorArrays)
+    vtkDTITensorArrays
+    vtkDTIMemoryBudget)
 vtk_module_link(DTIFibers::Filters PRIVATE DTICore)
 # vtkDTINrrdReader parses NRRD with Teem's nrrd library (Debian libteem-dev). Found by hand:
 # Debian's TeemConfig.cmake imports the library from the package's own build folder.
