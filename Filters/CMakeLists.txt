@@ -8,6 +8,7 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTISpiralCurl
   HEADERS
     vtkDTIParallel.h
+  SOURCES vtkDTISpiralCurlChecks.cxx
   PRIVATE_CLASSES
     vtkDTITensorArrays
     vtkDTIMemoryBudget)

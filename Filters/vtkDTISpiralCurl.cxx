@@ -1,11 +1,10 @@
-#include "vtkDTISpiralCurl.h"
+#include "vtkDTISpiralCurlInternals.h"
 
 #include "DTISpiralCurl.h"
+#include "vtkDTIMemoryBudget.h"
 #include "vtkDTIParallel.h"
 #include "vtkDTITensorArrays.h"
 
-#include <vtkAOSDataArrayTemplate.h>
-#include <vtkBitArray.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCompositeDataIterator.h>
@@ -14,7 +13,6 @@
 #include <vtkDoubleArray.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
-#include <vtkMath.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkNew.h>
@@ -34,11 +32,13 @@
 #include <string>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h> // madvise
-#endif
-
 vtkStandardNewMacro(vtkDTISpiralCurl);
+
+using dtivtk::curl::AdviseHugePages;
+using dtivtk::curl::AllocateTuples;
+using dtivtk::curl::Carried;
+using dtivtk::curl::InBlocks;
+using dtivtk::curl::TupleReader;
 
 namespace
 {
@@ -53,149 +53,6 @@ struct Scratch
   std::vector<dti::curl::Analysis> analysis; // one fiber's, when the analysis is not kept
   dti::curl::Workspace workspace;
 };
-
-// Asks the kernel to back the 2 MiB-aligned interior of a fresh, not yet touched buffer with
-// transparent huge pages (Linux, THP in "madvise" or "always" mode; a no-op elsewhere). The
-// first touch of new memory is the largest single cost of a first execution on a VM (one page
-// fault per 4 KiB: ~200 MB of analysis and output per million curl vertices); huge pages make
-// that one fault per 2 MiB. Nothing changes in the data; failures are harmless and ignored.
-void AdviseHugePages(void* data, std::size_t bytes)
-{
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t(1) << 21;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-  if (data && end > begin)
-  {
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  }
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
-
-void AdviseHugePages(vtkAbstractArray* array)
-{
-  if (array->GetArrayType() == vtkAbstractArray::AoSDataArrayTemplate &&
-    array->GetNumberOfValues() > 0)
-  {
-    AdviseHugePages(array->GetVoidPointer(0),
-      static_cast<std::size_t>(array->GetNumberOfValues()) * array->GetDataTypeSize());
-  }
-}
-
-// Reads points and tensors without a virtual call per tuple when the array is a plain (AOS)
-// double or float array, which is what readers and filters make; other arrays go through
-// vtkDataArray::GetTuple.
-struct TupleReader
-{
-  vtkDataArray* array = nullptr;
-  const double* doubles = nullptr;
-  const float* floats = nullptr;
-  int components = 0;
-
-  explicit TupleReader(vtkDataArray* a)
-    : array(a)
-    , components(a->GetNumberOfComponents())
-  {
-    if (a->GetNumberOfTuples() > 0)
-    {
-      if (auto* d = vtkAOSDataArrayTemplate<double>::FastDownCast(a))
-        doubles = d->GetPointer(0);
-      else if (auto* f = vtkAOSDataArrayTemplate<float>::FastDownCast(a))
-        floats = f->GetPointer(0);
-    }
-  }
-
-  // Tuple i; `buffer` (components values) is used unless the doubles are read in place.
-  const double* Read(vtkIdType i, double* buffer) const
-  {
-    if (doubles)
-      return doubles + i * components;
-    if (floats)
-    {
-      const float* f = floats + i * components;
-      for (int c = 0; c < components; ++c)
-        buffer[c] = f[c];
-      return buffer;
-    }
-    array->GetTuple(i, buffer);
-    return buffer;
-  }
-};
-
-// Carries one numeric AOS point array over the curl vertices of one fiber: vertex k of the fiber
-// is input vertex ids[sources[k].first] or, with weight w > 0, interpolated towards the next
-// one, rounded for integer types as vtkDataArray::InterpolateTuple does. Typed loops: the virtual
-// per-tuple calls of the generic path cost as much as an eigen-analysis.
-using CarryFiberFunction = void (*)(const void* in, void* out, int components,
-  const vtkIdType* ids, const dti::curl::Source* sources, vtkIdType start, vtkIdType m);
-
-template <typename T, int Components>
-void CarryFiber(const void* in, void* out, int runtimeComponents, const vtkIdType* ids,
-  const dti::curl::Source* sources, vtkIdType start, vtkIdType m)
-{
-  // A fixed component count (the common 1, 3 and 9) unrolls the loops over components.
-  const int components = Components > 0 ? Components : runtimeComponents;
-  const T* x = static_cast<const T*>(in);
-  T* o = static_cast<T*>(out) + start * components;
-  for (vtkIdType k = 0; k < m; ++k, o += components)
-  {
-    const double w = sources[k].weight;
-    const T* a = x + ids[sources[k].first] * components;
-    if (w > 0.0)
-    {
-      const T* b = x + ids[sources[k].first + 1] * components;
-      for (int c = 0; c < components; ++c)
-      {
-        vtkMath::RoundDoubleToIntegralIfNecessary(
-          static_cast<double>(a[c]) * (1.0 - w) + static_cast<double>(b[c]) * w, o + c);
-      }
-    }
-    else
-    {
-      for (int c = 0; c < components; ++c)
-        o[c] = a[c];
-    }
-  }
-}
-
-template <typename T>
-CarryFiberFunction CarryFiberOf(int components)
-{
-  switch (components)
-  {
-    case 1:
-      return &CarryFiber<T, 1>;
-    case 3:
-      return &CarryFiber<T, 3>;
-    case 9:
-      return &CarryFiber<T, 9>;
-    default:
-      return &CarryFiber<T, 0>;
-  }
-}
-
-// The typed carry of `in` into `out` (same type), or null when either is not an AOS array of a
-// numeric type (those take the generic path).
-CarryFiberFunction CarryFunctionOf(vtkAbstractArray* in, vtkAbstractArray* out)
-{
-  if (in->GetArrayType() != vtkAbstractArray::AoSDataArrayTemplate ||
-    out->GetArrayType() != vtkAbstractArray::AoSDataArrayTemplate ||
-    in->GetDataType() != out->GetDataType() || in->GetNumberOfTuples() == 0 ||
-    out->GetNumberOfTuples() == 0)
-  {
-    return nullptr;
-  }
-  switch (in->GetDataType())
-  {
-    vtkTemplateMacro(return CarryFiberOf<VTK_TT>(in->GetNumberOfComponents()));
-    default:
-      return nullptr;
-  }
-}
-
 } // namespace
 
 // Where the curls of an execution go: 3 doubles per output vertex each (displacement optional).
@@ -207,76 +64,52 @@ struct vtkDTISpiralCurl::Output
 
 namespace
 {
-struct Carried
+// The skeleton: one polyline per fiber (same order, so cell data pass unchanged) and the
+// carried point arrays; the points are the curls, filled in per execution. When the curl
+// vertices are the input points in their order, the input's lines are exactly these polylines
+// and are shared (as filters that keep the structure share it), with the input's point arrays.
+vtkSmartPointer<vtkPolyData> Skeleton(vtkPolyData* input, const std::vector<vtkIdType>& offsets,
+  const std::vector<Carried>& carried, bool verticesAreInputPoints)
 {
-  vtkAbstractArray* in = nullptr;
-  vtkSmartPointer<vtkAbstractArray> out;
-  vtkDataArray* inData = nullptr;  // numeric and parallel-safe, else null
-  vtkDataArray* outData = nullptr;
-  CarryFiberFunction carry = nullptr; // typed path (AOS arrays), else the virtual tuple calls
-  const void* inPointer = nullptr;
-  void* outPointer = nullptr;
-};
-
-// True when every coordinate of `data` is finite (one parallel pass).
-bool AllFinite(vtkDataArray* data)
-{
-  const TupleReader reader(data);
-  vtkSMPThreadLocal<unsigned char> bad(0);
-  vtkSMPTools::For(0, data->GetNumberOfTuples(), [&](vtkIdType begin, vtkIdType end) {
-    double buffer[3];
-    for (vtkIdType i = begin; i < end; ++i)
-    {
-      const double* x = reader.Read(i, buffer);
-      if (!std::isfinite(x[0] + x[1] + x[2]) &&
-        !(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
-      {
-        bad.Local() = 1;
-        return;
-      }
-    }
+  auto skeleton = vtkSmartPointer<vtkPolyData>::New();
+  vtkPointData* inPD = input->GetPointData();
+  vtkPointData* outPD = skeleton->GetPointData();
+  if (verticesAreInputPoints)
+  {
+    skeleton->SetLines(input->GetLines());
+    outPD->ShallowCopy(inPD); // the same arrays and active attributes
+    return skeleton;
+  }
+  const vtkIdType total = offsets.back();
+  vtkNew<vtkIdTypeArray> cellOffsets;
+  AllocateTuples(cellOffsets, static_cast<vtkIdType>(offsets.size()));
+  std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
+  vtkNew<vtkIdTypeArray> connectivity;
+  AllocateTuples(connectivity, total);
+  AdviseHugePages(connectivity);
+  vtkIdType* connectivityIds = connectivity->GetPointer(0);
+  dtivtk::curl::GuardedFor(0, total, 0, [&](vtkIdType begin, vtkIdType end) {
+    for (vtkIdType k = begin; k < end; ++k)
+      connectivityIds[k] = k;
   });
-  for (unsigned char b : bad)
-    if (b)
-      return false;
-  return true;
-}
-
-// Blocks of fibers run one after the other, each in parallel: progress and abort in between.
-// Each block is cut into kChunksPerBlock chunks that the threads take in turn (vtkSMPTools'
-// default, 4 per thread, left a thread idle for up to a chunk of ~1 ms at the end of every
-// block: 7-10 ms of idle per thread in the 65-80 ms analysis of the helix fibers on 2 threads,
-// 3 ms with 64 chunks).
-constexpr vtkIdType kChunksPerBlock = 64;
-template <typename Work>
-bool InBlocks(vtkDTISpiralCurl* self, vtkIdType n, double progressFrom, double progressTo,
-  vtkIdType blockCount, Work&& work)
-{
-  const vtkIdType blocks = std::max<vtkIdType>(1, std::min<vtkIdType>(blockCount, n / 1000));
-  for (vtkIdType b = 0; b < blocks; ++b)
+  vtkNew<vtkCellArray> outLines;
+  outLines->SetData(cellOffsets, connectivity);
+  skeleton->SetLines(outLines);
+  for (const Carried& array : carried)
   {
-    if (self->CheckAbort())
+    outPD->AddArray(array.out);
+  }
+  for (int attribute = 0; attribute < vtkDataSetAttributes::NUM_ATTRIBUTES; ++attribute)
+  {
+    vtkAbstractArray* active = inPD->GetAbstractAttribute(attribute);
+    if (active && active->GetName() && outPD->GetAbstractArray(active->GetName()))
     {
-      return false;
+      outPD->SetActiveAttribute(active->GetName(), attribute);
     }
-    const vtkIdType first = b * n / blocks, last = (b + 1) * n / blocks;
-    vtkSMPTools::For(first, last, std::max<vtkIdType>(1, (last - first) / kChunksPerBlock), work);
-    self->UpdateProgress(progressFrom + (progressTo - progressFrom) * (b + 1) / blocks);
   }
-  return true;
+  return skeleton;
 }
 
-// "block 'name' (flat index i)", as ParaView's Multiblock Inspector shows it, for errors.
-std::string BlockName(vtkCompositeDataIterator* it)
-{
-  std::string name = "block";
-  vtkInformation* meta = it->HasCurrentMetaData() ? it->GetCurrentMetaData() : nullptr;
-  if (meta && meta->Has(vtkCompositeDataSet::NAME()))
-  {
-    name += std::string(" '") + meta->Get(vtkCompositeDataSet::NAME()) + "'";
-  }
-  return name + " (flat index " + std::to_string(it->GetCurrentFlatIndex()) + ")";
-}
 } // namespace
 
 // What the analysis of one execution depends on, and its results.
@@ -359,6 +192,45 @@ int vtkDTISpiralCurl::RequestDataObject(
 int vtkDTISpiralCurl::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  // The size checks refuse what the memory budget cannot hold; what fails anyway (memory taken
+  // meanwhile, an address-space limit under a raised budget) must not end the process: every
+  // allocation throws std::bad_alloc (AllocateTuples, GuardedFor), caught here.
+  this->PlannedVertices = 0;
+  this->PlannedBytes = 0.0;
+  std::string failure;
+  try
+  {
+    return this->Execute(inputVector, outputVector);
+  }
+  catch (const std::bad_alloc&)
+  {
+    failure = "Out of memory while computing the spiral curls";
+    if (this->PlannedVertices > 0)
+    {
+      failure += " (" + std::to_string(this->PlannedVertices) + " vertices, about " +
+        dtivtk::FormatBytes(this->PlannedBytes) + ")";
+    }
+    failure += ": the memory budget allowed it but the process could not get it (other "
+               "processes, or an address-space limit). Lower Frequency or SamplesPerTurn, free "
+               "memory, or lower the budget with DTIFIBERS_MEMORY_LIMIT_MB (MiB).";
+  }
+  catch (const std::exception& e)
+  {
+    failure = std::string("Cannot compute spiral curls: ") + e.what() + ".";
+  }
+  this->Caches.clear(); // whatever was half built, and the memory it holds
+  this->LastExecutionUsedCache = false;
+  vtkDataObject* outputObject = vtkDataObject::GetData(outputVector, 0);
+  if (outputObject)
+  {
+    outputObject->Initialize();
+  }
+  vtkErrorMacro(<< failure);
+  return 0;
+}
+
+int vtkDTISpiralCurl::Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
   vtkDataObject* inputObject = vtkDataObject::GetData(inputVector[0], 0);
   vtkDataObject* outputObject = vtkDataObject::GetData(outputVector, 0);
   this->LastExecutionUsedCache = false;
@@ -384,18 +256,8 @@ int vtkDTISpiralCurl::RequestData(
   }
 
   dti::curl::Parameters p;
-  p.amplitude = this->Amplitude;
-  p.frequency = this->Frequency;
-  p.randomPhase = this->RandomPhase;
-  p.randomSeed = static_cast<std::uint64_t>(static_cast<std::int64_t>(this->RandomSeed));
-  p.samplesPerTurn = this->SamplesPerTurn;
-  p.mapping = static_cast<dti::curl::AmplitudeMapping>(this->AmplitudeMapping);
-  p.cpLow = this->CpRange[0];
-  p.cpHigh = this->CpRange[1];
-  const std::string badParameter = dti::curl::CheckParameters(p);
-  if (!badParameter.empty())
+  if (!this->CheckedParameters(p))
   {
-    vtkErrorMacro("Cannot compute spiral curls: " << badParameter << ".");
     return 0;
   }
   this->ProgressFrom = 0.0;
@@ -412,19 +274,10 @@ int vtkDTISpiralCurl::RequestData(
   it.TakeReference(compositeInput->NewIterator());
   std::vector<vtkPolyData*> leaves;
   vtkIdType allFibers = 0;
-  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  if (!this->CheckedBlocks(it, leaves, allFibers))
   {
-    vtkDataObject* leaf = it->GetCurrentDataObject();
-    auto* polyData = vtkPolyData::SafeDownCast(leaf);
-    if (!polyData)
-    {
-      vtkErrorMacro("The input's " << BlockName(it) << " is a " << leaf->GetClassName()
-                                   << ", expected polylines (vtkPolyData) in every block.");
-      compositeOutput->Initialize();
-      return 0;
-    }
-    leaves.push_back(polyData);
-    allFibers += polyData->GetNumberOfLines();
+    compositeOutput->Initialize();
+    return 0;
   }
   this->Caches.resize(leaves.size());
   vtkIdType firstFiber = 0;
@@ -438,7 +291,7 @@ int vtkDTISpiralCurl::RequestData(
     vtkNew<vtkPolyData> curls;
     if (!this->CurlPolyData(leaves[k], curls, p, firstFiber, this->Caches[k]))
     {
-      vtkErrorMacro("(The error above is in the input's " << BlockName(it) << ".)");
+      vtkErrorMacro("(The error above is in the input's " << dtivtk::curl::BlockName(it) << ".)");
       compositeOutput->Initialize();
       return 0;
     }
@@ -455,68 +308,15 @@ int vtkDTISpiralCurl::RequestData(
   return 1;
 }
 
-int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
-  const dti::curl::Parameters& p, vtkIdType firstFiber, std::unique_ptr<AnalysisCache>& cache)
+bool vtkDTISpiralCurl::Plan(vtkPolyData* input, vtkDataArray* tensors,
+  const dti::curl::Parameters& p, std::unique_ptr<AnalysisCache>& cache, AnalysisCache& key,
+  bool& hit, bool& verticesAreInputPoints)
 {
-  this->LastExecutionUsedCache = false;
-  const vtkIdType otherCells = input->GetNumberOfVerts() + input->GetNumberOfPolys() +
-    input->GetNumberOfStrips();
-  if (otherCells > 0)
-  {
-    vtkErrorMacro("Expected only lines (fibers) in the input, but it has "
-      << input->GetNumberOfVerts() << " vertex, " << input->GetNumberOfPolys() << " polygon and "
-      << input->GetNumberOfStrips() << " strip cells. Extract the fibers first.");
-    return 0;
-  }
-  vtkCellArray* lines = input->GetLines();
-  const vtkIdType fiberCount = lines ? lines->GetNumberOfCells() : 0;
-  if (fiberCount == 0)
-  {
-    return 1; // no fibers: an empty output, not an error
-  }
-
-  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* tensors = this->GetInputArrayToProcess(0, input, association);
-  vtkInformation* selection = this->GetInputArrayInformation(0);
-  const char* selectedName = selection->Get(vtkDataObject::FIELD_NAME());
-  if (!tensors && (!selectedName || !*selectedName))
-  {
-    tensors = input->GetPointData()->GetTensors(); // none chosen: the active tensors
-    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  }
-  std::string why;
-  if (!dtivtk::CheckTensorArray(tensors, why))
-  {
-    vtkErrorMacro("Cannot compute spiral curls: " << why << ".");
-    return 0;
-  }
-  if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS ||
-    input->GetPointData()->GetAbstractArray(tensors->GetName()) != tensors)
-  {
-    vtkErrorMacro("The tensor array '" << (tensors->GetName() ? tensors->GetName() : "")
-                                       << "' is not a point array: the curls need a tensor at "
-                                          "every fiber vertex.");
-    return 0;
-  }
-  vtkPoints* inPoints = input->GetPoints();
-  if (!inPoints || tensors->GetNumberOfTuples() != input->GetNumberOfPoints())
-  {
-    vtkErrorMacro("The tensor array has " << tensors->GetNumberOfTuples() << " tuples for "
-                                          << input->GetNumberOfPoints() << " points.");
-    return 0;
-  }
-  if (!AllFinite(inPoints->GetData()))
-  {
-    vtkErrorMacro("The input has points with NaN or Inf coordinates: fibers must be finite.");
-    return 0;
-  }
-
   // The cached analysis serves when neither the data nor the parameters it depends on changed.
   const double h = dti::curl::MaximumSegmentLength(p);
-  AnalysisCache key;
   auto depends = [&key](vtkObject* o) { key.sources.emplace_back(o, o->GetMTime()); };
-  depends(inPoints->GetData());
-  depends(lines);
+  depends(input->GetPoints()->GetData());
+  depends(input->GetLines());
   depends(tensors);
   for (int a = 0; a < input->GetPointData()->GetNumberOfArrays(); ++a)
   {
@@ -534,13 +334,12 @@ int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
   // segment (every segment's count moves the same way with h), so a new Frequency or
   // SamplesPerTurn that resamples alike keeps the analysis valid.
   key.maximumSegmentLength = h;
-  bool hit = cache && cache->SameKey(key);
-  bool verticesAreInputPoints = false;
+  hit = cache && cache->SameKey(key);
   if (!(hit && cache->maximumSegmentLength == h))
   {
     if (!this->CountVertices(input, h, key.offsets, verticesAreInputPoints))
     {
-      return this->CheckAbort() ? 1 : 0;
+      return false;
     }
     hit = hit && cache->offsets == key.offsets;
     if (hit)
@@ -549,22 +348,46 @@ int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
     }
   }
   this->LastExecutionUsedCache = hit;
+  return this->FitsMemory(input, hit ? cache->offsets : key.offsets, verticesAreInputPoints, !hit);
+
+}
+
+int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
+  const dti::curl::Parameters& p, vtkIdType firstFiber, std::unique_ptr<AnalysisCache>& cache)
+{
+  this->LastExecutionUsedCache = false;
+  bool noFibers = false;
+  vtkDataArray* tensors = this->CheckedInput(input, noFibers);
+  if (!tensors)
+  {
+    return noFibers ? 1 : 0; // no fibers: an empty output, not an error
+  }
+  const vtkIdType fiberCount = input->GetLines()->GetNumberOfCells();
+  AnalysisCache key;
+  bool hit = false;
+  bool verticesAreInputPoints = false;
+  if (!this->Plan(input, tensors, p, cache, key, hit, verticesAreInputPoints))
+  {
+    return this->CheckAbort() ? 1 : 0;
+  }
 
   // The output points (and Displacement), filled fiber by fiber: by the analysis itself on a
   // miss (each fiber's curl is made while its analysis is in cache), else from the cache.
   const vtkIdType total = hit ? cache->offsets.back() : key.offsets.back();
+  vtkNew<vtkDoubleArray> coordinates;
+  coordinates->SetNumberOfComponents(3);
+  AllocateTuples(coordinates, total);
+  AdviseHugePages(coordinates);
   vtkNew<vtkPoints> outPoints;
-  outPoints->SetDataTypeToDouble();
-  outPoints->SetNumberOfPoints(total);
-  AdviseHugePages(outPoints->GetData());
+  outPoints->SetData(coordinates);
   Output out;
-  out.curl = static_cast<vtkDoubleArray*>(outPoints->GetData())->GetPointer(0);
+  out.curl = coordinates->GetPointer(0);
   vtkNew<vtkDoubleArray> displacementArray;
   if (this->ComputeDisplacement)
   {
     displacementArray->SetName(kDisplacement);
     displacementArray->SetNumberOfComponents(3);
-    displacementArray->SetNumberOfTuples(total);
+    AllocateTuples(displacementArray, total);
     AdviseHugePages(displacementArray);
     out.displacement = displacementArray->GetPointer(0);
   }
@@ -615,7 +438,8 @@ int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
               cached.analysis.get() + start, cached.offsets[c + 1] - start, out.curl + 3 * start,
               out.displacement ? out.displacement + 3 * start : nullptr);
           }
-        }))
+        },
+          &cached.offsets))
     {
       return 1;
     }
@@ -630,66 +454,6 @@ int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
   output->GetCellData()->PassData(input->GetCellData());
   output->GetFieldData()->PassData(input->GetFieldData());
   return 1;
-}
-
-bool vtkDTISpiralCurl::CountVertices(
-  vtkPolyData* input, double h, std::vector<vtkIdType>& offsets, bool& verticesAreInputPoints)
-{
-  vtkCellArray* lines = input->GetLines();
-  const TupleReader inPoints(input->GetPoints()->GetData());
-  const vtkIdType fiberCount = lines->GetNumberOfCells();
-  vtkSMPThreadLocalObject<vtkIdList> localIds;
-  vtkSMPThreadLocal<std::vector<dti::Vector3>> localPoints;
-  offsets.assign(static_cast<std::size_t>(fiberCount) + 1, 0);
-  // First point id of each fiber whose curl is its own points, unresampled and numbered
-  // consecutively; -1 otherwise. If that holds for all fibers in output order, the output
-  // vertices are the input points and the point arrays pass unchanged.
-  std::vector<vtkIdType> firstId(static_cast<std::size_t>(fiberCount), -1);
-  if (!InBlocks(this, fiberCount, this->Progress(0.0), this->Progress(0.1), 5,
-        [&](vtkIdType begin, vtkIdType end) {
-        double buffer[3];
-        for (vtkIdType c = begin; c < end; ++c)
-        {
-          vtkIdType n = 0;
-          const vtkIdType* ids = nullptr;
-          lines->GetCellAtId(c, n, ids, localIds.Local());
-          std::vector<dti::Vector3>& points = localPoints.Local();
-          points.resize(static_cast<std::size_t>(n));
-          bool consecutive = true;
-          for (vtkIdType i = 0; i < n; ++i)
-          {
-            const double* x = inPoints.Read(ids[i], buffer);
-            points[i] = dti::Vector3(x[0], x[1], x[2]);
-            consecutive = consecutive && ids[i] == ids[0] + i;
-          }
-          const std::int64_t m = dti::curl::ResampledCount(points.data(), n, h);
-          offsets[c + 1] =
-            static_cast<vtkIdType>(std::min<std::int64_t>(m, kMaximumOutputVertices + 1));
-          if (consecutive && m == n && n > 0)
-            firstId[c] = ids[0];
-        }
-      }))
-  {
-    return false;
-  }
-  verticesAreInputPoints = true;
-  for (vtkIdType c = 0; c < fiberCount; ++c)
-  {
-    verticesAreInputPoints = verticesAreInputPoints &&
-      (firstId[c] == offsets[c] || offsets[c + 1] == 0);
-    offsets[c + 1] = std::min<vtkIdType>(offsets[c] + offsets[c + 1], kMaximumOutputVertices + 1);
-  }
-  const vtkIdType total = offsets[fiberCount];
-  verticesAreInputPoints = verticesAreInputPoints && total == input->GetNumberOfPoints();
-  if (total > kMaximumOutputVertices)
-  {
-    vtkErrorMacro("The curls would need more than "
-      << kMaximumOutputVertices << " vertices (SamplesPerTurn = " << this->SamplesPerTurn
-      << " vertices per turn of 2 pi / Frequency = " << 2 * 3.14159265358979 / this->Frequency
-      << " world units). Lower Frequency or SamplesPerTurn.");
-    return false;
-  }
-  return true;
 }
 
 vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDataArray* tensors,
@@ -739,32 +503,10 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
   // 1. The carried point arrays. When the curl vertices are the input points (no resampling,
   // points numbered fiber after fiber), the input arrays are passed as they are: no copy.
   vtkPointData* inPD = input->GetPointData();
-  std::vector<Carried> carried;
   bool anySerial = false;
-  for (int a = 0; a < inPD->GetNumberOfArrays() && !verticesAreInputPoints; ++a)
-  {
-    Carried k;
-    k.in = inPD->GetAbstractArray(a); // an input "Displacement" is replaced by ours, by name
-    k.out.TakeReference(k.in->NewInstance());
-    k.out->SetName(k.in->GetName());
-    k.out->SetNumberOfComponents(k.in->GetNumberOfComponents());
-    k.out->CopyComponentNames(k.in);
-    k.out->SetNumberOfTuples(total);
-    if (vtkDataArray::SafeDownCast(k.in) && !vtkBitArray::SafeDownCast(k.in))
-    {
-      k.inData = vtkDataArray::SafeDownCast(k.in);
-      k.outData = vtkDataArray::SafeDownCast(k.out);
-      k.carry = CarryFunctionOf(k.in, k.out);
-      if (k.carry)
-      {
-        AdviseHugePages(k.out);
-        k.inPointer = k.in->GetVoidPointer(0);
-        k.outPointer = k.out->GetVoidPointer(0);
-      }
-    }
-    anySerial = anySerial || !k.inData;
-    carried.push_back(k);
-  }
+  const std::vector<Carried> carried = verticesAreInputPoints
+    ? std::vector<Carried>()
+    : dtivtk::curl::CarriedArrays(inPD, total, anySerial);
   // Input point ids of the nearer vertex, only for arrays copied serially.
   std::vector<vtkIdType> nearest(anySerial ? static_cast<std::size_t>(total) : 0);
 
@@ -799,18 +541,8 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
                 ids, s.sources.data(), start, m);
               continue;
             }
-            if (!array.inData)
-              continue;
-            for (vtkIdType k = 0; k < m; ++k)
-            {
-              const dti::curl::Source& source = s.sources[k];
-              const vtkIdType a = ids[source.first];
-              if (source.weight > 0.0)
-                array.outData->InterpolateTuple(
-                  start + k, a, array.inData, ids[source.first + 1], array.inData, source.weight);
-              else
-                array.outData->SetTuple(start + k, a, array.inData);
-            }
+            if (array.inData)
+              dtivtk::curl::CarryGeneric(array, ids, s.sources.data(), start, m);
           }
           if (anySerial)
           {
@@ -821,7 +553,8 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
             }
           }
         }
-      }))
+      },
+        &offsets))
   {
     return nullptr;
   }
@@ -834,51 +567,7 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
     }
   }
 
-  // 3. The skeleton: one polyline per fiber (same order, so cell data pass unchanged) and the
-  // carried point arrays; the points are the curls, filled in per execution. When the curl
-  // vertices are the input points in their order, the input's lines are exactly these
-  // polylines and are shared (as filters that keep the structure share it).
-  auto skeleton = vtkSmartPointer<vtkPolyData>::New();
-  if (verticesAreInputPoints)
-  {
-    skeleton->SetLines(lines);
-  }
-  else
-  {
-    vtkNew<vtkIdTypeArray> cellOffsets;
-    cellOffsets->SetNumberOfTuples(fiberCount + 1);
-    std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
-    vtkNew<vtkIdTypeArray> connectivity;
-    connectivity->SetNumberOfTuples(total);
-    AdviseHugePages(connectivity);
-    vtkIdType* connectivityIds = connectivity->GetPointer(0);
-    vtkSMPTools::For(0, total, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType k = begin; k < end; ++k)
-        connectivityIds[k] = k;
-    });
-    vtkNew<vtkCellArray> outLines;
-    outLines->SetData(cellOffsets, connectivity);
-    skeleton->SetLines(outLines);
-  }
-  vtkPointData* outPD = skeleton->GetPointData();
-  if (verticesAreInputPoints)
-  {
-    outPD->ShallowCopy(inPD); // the same arrays and active attributes
-    return skeleton;
-  }
-  for (const Carried& array : carried)
-  {
-    outPD->AddArray(array.out);
-  }
-  for (int attribute = 0; attribute < vtkDataSetAttributes::NUM_ATTRIBUTES; ++attribute)
-  {
-    vtkAbstractArray* active = inPD->GetAbstractAttribute(attribute);
-    if (active && active->GetName() && outPD->GetAbstractArray(active->GetName()))
-    {
-      outPD->SetActiveAttribute(active->GetName(), attribute);
-    }
-  }
-  return skeleton;
+  return Skeleton(input, offsets, carried, verticesAreInputPoints);
 }
 
 void vtkDTISpiralCurl::PrintSelf(ostream& os, vtkIndent indent)

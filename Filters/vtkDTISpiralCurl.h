@@ -23,6 +23,14 @@
  *
  * Parallel over fibers (vtkSMPTools); every fiber is a pure function of its own data, its index
  * and the parameters, so the output is identical for any number of threads.
+ *
+ * Memory: before allocating, the output's size (its vertex count times the bytes per vertex of
+ * the arrays it makes, and the threads' scratch) is checked against the memory budget of
+ * vtkDTIMemoryBudget.h (DTIFIBERS_MEMORY_LIMIT_MB overrides it); what does not fit is refused
+ * with an error, a request over half the budget (or over 1 GiB) warns. Allocation failure that
+ * happens anyway (also in a worker thread) ends in an error and an empty output, not an abort.
+ * Progress is reported and the abort flag checked between blocks of fibers (of about 250000
+ * vertices each, where there are enough fibers).
  */
 #pragma once
 
@@ -35,6 +43,7 @@
 #include <memory> // for std::unique_ptr
 #include <vector> // for the vertex offsets
 
+class vtkCompositeDataIterator;
 class vtkDataArray;
 namespace dti
 {
@@ -113,9 +122,6 @@ public:
   vtkBooleanMacro(ComputeDisplacement, bool);
   ///@}
 
-  /// Outputs larger than this many vertices are refused (an error names the parameters).
-  static constexpr long long kMaximumOutputVertices = 200000000;
-
   ///@{
   /// Keeps the eigen-analysis of the last input (80 bytes per output vertex) so that changing
   /// only Amplitude, RandomPhase or RandomSeed recomputes the curls without it (about 10 times
@@ -139,6 +145,7 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  /// Execute(), with allocation failure reported as an error and an empty output.
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
@@ -156,6 +163,11 @@ private:
   bool CacheAnalysis = true;
   bool LastExecutionUsedCache = false;
 
+  // The curls (RequestData without its handling of allocation failure).
+  int Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
+  vtkIdType PlannedVertices = 0; // of the execution under way, for an out-of-memory error
+  double PlannedBytes = 0.0;
+
   struct AnalysisCache;
   std::vector<std::unique_ptr<AnalysisCache>> Caches; // one per input block (one for polydata)
 
@@ -171,12 +183,34 @@ private:
     return this->ProgressFrom + this->ProgressSpan * fraction;
   }
 
+  // vtkDTISpiralCurlChecks.cxx: the parameters in `p`; false after an error naming the bad one.
+  bool CheckedParameters(dti::curl::Parameters& p);
+  // The polydata leaves of a composite input (`it` traverses it) and their fiber count; false
+  // after an error naming a block that is not polydata.
+  bool CheckedBlocks(
+    vtkCompositeDataIterator* it, std::vector<vtkPolyData*>& leaves, vtkIdType& allFibers);
+  // The tensor array chosen (a point array of 9 or 6 components, one tuple per point, finite
+  // points, only lines), or null: after an error saying what was wrong, or (noFibers) for an
+  // input without lines, whose output is empty.
+  vtkDataArray* CheckedInput(vtkPolyData* input, bool& noFibers);
+
+  // The cache key of `input` into `key`, its vertex offsets (counted unless the cache has
+  // them), whether the cached analysis serves (`hit`) and the memory check; false after an
+  // error or an abort.
+  bool Plan(vtkPolyData* input, vtkDataArray* tensors, const dti::curl::Parameters& p,
+    std::unique_ptr<AnalysisCache>& cache, AnalysisCache& key, bool& hit,
+    bool& verticesAreInputPoints);
+
   // Where each fiber starts in the output for the longest segment h (offsets has one entry per
-  // fiber and the total at the end), and whether the output vertices are exactly the input
-  // points in their order (nothing resampled); false after an error (too many vertices) or an
-  // abort.
+  // fiber and the total at the end, saturated at 2^50), and whether the output vertices are
+  // exactly the input points in their order (nothing resampled); false after an abort.
   bool CountVertices(vtkPolyData* input, double h, std::vector<vtkIdType>& offsets,
     bool& verticesAreInputPoints);
+
+  // Whether the output of `offsets` fits the memory budget (an error if not, a warning if it is
+  // large); `analyze`: the analysis runs too (else the curls come from the cached one).
+  bool FitsMemory(vtkPolyData* input, const std::vector<vtkIdType>& offsets,
+    bool verticesAreInputPoints, bool analyze);
 
   struct Output;
   // Resampling, eigen-analysis and carried arrays of `input` into `cache` (its offsets are set;
