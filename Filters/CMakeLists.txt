@@ -8,10 +8,13 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTISpiralCurl
   HEADERS
     vtkDTIParallel.h
+  PRIVATE_HEADERS
+    vtkDTINrrdReaderConvert.h
   SOURCES vtkDTISpiralCurlChecks.cxx
   PRIVATE_CLASSES
     vtkDTITensorArrays
-    vtkDTIMemoryBudget)
+    vtkDTIMemoryBudget
+    vtkDTINrrdReaderChecks)
 vtk_module_link(DTIFibers::Filters PRIVATE DTICore)
 # vtkDTINrrdReader parses NRRD with Teem's nrrd library (Debian libteem-dev). Found by hand:
 # Debian's TeemConfig.cmake imports the library from the package's own build folder.

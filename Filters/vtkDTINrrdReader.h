@@ -22,7 +22,9 @@
  * Field data records what was applied (spaces, measurement frame, rotation, units, kinds).
  *
  * Bad input (unreadable, truncated or inconsistent files, unsupported kinds, NaN/Inf samples,
- * zero-sized axes, absurd spacing) gives one vtkErrorMacro, an empty output and an error code
+ * zero-sized axes, absurd spacing; a file or data file that is a directory, missing or
+ * unreadable; a file whose samples and output arrays do not fit the memory budget of
+ * vtkDTIMemoryBudget.h) gives one vtkErrorMacro, an empty output and an error code
  * (GetErrorCode(): vtkErrorCode::FileFormatError, ...); the pipeline request itself succeeds,
  * so that VTK's executive adds no errors of its own.
  */
@@ -96,6 +98,11 @@ protected:
 
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /// True when reading the file (Teem's samples and the output arrays, and the
+  /// NonFiniteSample flags when `flags`) fits dtivtk::MemoryBudget() (vtkDTIMemoryBudget.h);
+  /// otherwise false, after a vtkErrorMacro that says how much was needed and available.
+  bool FitsMemory(bool flags);
 
   char* FileName = nullptr;
   int OutputSpace = RAS;

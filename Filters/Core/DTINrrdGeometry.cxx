@@ -94,6 +94,14 @@ void CompleteFrame(Eigen::Matrix3d& columns, int known)
   }
 }
 
+// A number as %g prints it ("1e-120", "0.5", "-3"): never "-0.000000" for a small value.
+std::string Num(double v)
+{
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 std::string Vec(const Eigen::Vector3d& v)
 {
   std::ostringstream s;
@@ -178,47 +186,14 @@ int TensorValueCount(Content content)
   }
 }
 
-bool Interpret(
-  const Header& header, const Options& options, Interpretation& result, std::string& error)
+// Which axes are spatial: with a space, those with a space direction that moves in space;
+// without, those whose kind is a domain kind (or unknown). The rest are component axes.
+static bool ClassifyAxes(const Header& header, std::vector<int>& spatial, std::vector<int>& other,
+  std::string& error)
 {
-  result = Interpretation();
-  result.fileSpace = header.space;
   const std::size_t dim = header.axes.size();
-  if (dim == 0)
-  {
-    error = "the file has no axes";
-    return false;
-  }
-  for (std::size_t a = 0; a < dim; ++a)
-  {
-    if (header.axes[a].size == 0)
-    {
-      error = "axis " + std::to_string(a) + " has size 0, expected at least 1 sample";
-      return false;
-    }
-  }
   const unsigned int sd = header.spaceDimension;
-  if (sd > 0 && (sd < 2 || sd > 4))
-  {
-    error = "the space has dimension " + std::to_string(sd) + ", expected 2, 3 or 4 (3-D + time)";
-    return false;
-  }
-  if (HasTime(header.space) && sd != 4)
-  {
-    error = "a space with time must have dimension 4";
-    return false;
-  }
   const unsigned int spatialCoords = SpatialCoordinates(header);
-  if (sd > 0 && spatialCoords > 3)
-  {
-    error = "the space has dimension 4 without a time coordinate, expected at most 3 spatial "
-            "coordinates";
-    return false;
-  }
-
-  // Which axes are spatial: with a space, those with a space direction that moves in space;
-  // without, those whose kind is a domain kind (or unknown).
-  std::vector<int> spatial, other;
   for (std::size_t a = 0; a < dim; ++a)
   {
     const Axis& axis = header.axes[a];
@@ -281,6 +256,207 @@ bool Interpret(
     return false;
   }
 
+  return true;
+}
+
+// Spacing, unit directions (`columns`) and origin of the spatial axes in the file's space,
+// from the space directions and space origin, or per-axis spacings and mins without a space.
+static bool SpatialGeometry(const Header& header, const Options& options,
+  const std::vector<int>& spatial, Interpretation& result, Eigen::Matrix3d& columns,
+  Eigen::Vector3d& origin, std::string& error)
+{
+  const unsigned int sd = header.spaceDimension;
+  const unsigned int spatialCoords = SpatialCoordinates(header);
+  if (sd > 0)
+  {
+    result.hasSpaceDirections = true;
+    for (std::size_t s = 0; s < spatial.size(); ++s)
+    {
+      const Axis& axis = header.axes[spatial[s]];
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      for (unsigned int c = 0; c < std::min(spatialCoords, 3u); ++c)
+        d[c] = axis.direction[c];
+      const double length = d.norm();
+      if (!(length >= options.minSpacing && length <= options.maxSpacing))
+      {
+        error = "axis " + std::to_string(spatial[s]) + " has a spacing of " +
+          Num(length) + " (space direction " + Vec(d) + "), expected between " +
+          Num(options.minSpacing) + " and " + Num(options.maxSpacing);
+        return false;
+      }
+      result.spacing[s] = length;
+      columns.col(s) = d / length;
+    }
+    if (!header.origin.empty())
+    {
+      if (header.origin.size() != sd)
+      {
+        error = "the space origin has " + std::to_string(header.origin.size()) +
+          " coordinates, expected " + std::to_string(sd);
+        return false;
+      }
+      for (unsigned int c = 0; c < std::min(spatialCoords, 3u); ++c)
+        origin[c] = header.origin[c];
+      result.hasOrigin = true;
+    }
+  }
+  else
+  {
+    // Per-axis spacing and mins: the samples lie on the coordinate axes.
+    for (std::size_t s = 0; s < spatial.size(); ++s)
+    {
+      const Axis& axis = header.axes[spatial[s]];
+      const bool cell = axis.centering == Centering::Cell;
+      double step = axis.spacing;
+      if (!Finite(step) && Finite(axis.min) && Finite(axis.max))
+      {
+        const double intervals =
+          cell ? static_cast<double>(axis.size) : static_cast<double>(axis.size) - 1.0;
+        step = intervals > 0 ? (axis.max - axis.min) / intervals : std::nan("");
+      }
+      if (!Finite(step))
+      {
+        step = 1.0; // NRRD's default when nothing is said
+      }
+      const double length = std::abs(step);
+      if (!(length >= options.minSpacing && length <= options.maxSpacing))
+      {
+        error = "axis " + std::to_string(spatial[s]) + " has a spacing of " +
+          Num(step) + ", expected a magnitude between " +
+          Num(options.minSpacing) + " and " + Num(options.maxSpacing);
+        return false;
+      }
+      result.spacing[s] = length;
+      columns(s, s) = step < 0 ? -1.0 : 1.0;
+      if (Finite(axis.min))
+      {
+        origin[s] = axis.min + (cell ? 0.5 * step : 0.0);
+        result.hasOrigin = true;
+      }
+    }
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    if (!(std::abs(origin[c]) <= options.maxOrigin))
+    {
+      error = "the origin " + Vec(origin) + " is not finite or beyond " +
+        Num(options.maxOrigin);
+      return false;
+    }
+  }
+  return true;
+}
+
+// The measurement frame M (identity when absent). It matters only for vectors and tensors (and
+// a DWI's gradients). With options.applyMeasurementFrame off the frame is not used, so a frame
+// that is malformed, not finite or not orthonormal is no error: a finite sd x sd frame is
+// still recorded (hasMeasurementFrame), a malformed or non-finite one is left out.
+static bool MeasurementFrameOf(
+  const Header& header, const Options& options, Interpretation& result, std::string& error)
+{
+  const unsigned int sd = header.spaceDimension;
+  if (header.measurementFrame.empty())
+  {
+    return true;
+  }
+  // A problem is an error only when the frame is to be applied.
+  auto reject = [&](const std::string& why) {
+    if (options.applyMeasurementFrame)
+    {
+      error = why;
+      return false;
+    }
+    return true;
+  };
+  if (header.measurementFrame.size() != sd)
+  {
+    return reject("the measurement frame has " + std::to_string(header.measurementFrame.size()) +
+      " vectors, expected " + std::to_string(sd));
+  }
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+  for (unsigned int col = 0; col < sd; ++col)
+  {
+    if (header.measurementFrame[col].size() != sd)
+    {
+      return reject("measurement frame vector " + std::to_string(col) + " has " +
+        std::to_string(header.measurementFrame[col].size()) + " coordinates, expected " +
+        std::to_string(sd));
+    }
+    for (unsigned int row = 0; row < sd; ++row)
+    {
+      const double v = header.measurementFrame[col][row];
+      if (!Finite(v))
+      {
+        return reject("the measurement frame is not finite");
+      }
+      if (col < 3 && row < 3)
+        M(row, col) = v;
+    }
+  }
+  if (sd == 2)
+  {
+    M(2, 2) = 1.0;
+  }
+  const double deviation = (M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(deviation <= options.frameTolerance))
+  {
+    std::ostringstream s;
+    s << "the measurement frame is not orthonormal (|M^T M - I| = " << deviation
+      << "), expected a rotation or a reflection (or set ApplyMeasurementFrame off to read the "
+         "values as they are)";
+    if (!reject(s.str()))
+    {
+      return false;
+    }
+  }
+  result.hasMeasurementFrame = true;
+  result.measurementFrame = M;
+  return true;
+}
+
+bool Interpret(
+  const Header& header, const Options& options, Interpretation& result, std::string& error)
+{
+  result = Interpretation();
+  result.fileSpace = header.space;
+  const std::size_t dim = header.axes.size();
+  if (dim == 0)
+  {
+    error = "the file has no axes";
+    return false;
+  }
+  for (std::size_t a = 0; a < dim; ++a)
+  {
+    if (header.axes[a].size == 0)
+    {
+      error = "axis " + std::to_string(a) + " has size 0, expected at least 1 sample";
+      return false;
+    }
+  }
+  const unsigned int sd = header.spaceDimension;
+  if (sd > 0 && (sd < 2 || sd > 4))
+  {
+    error = "the space has dimension " + std::to_string(sd) + ", expected 2, 3 or 4 (3-D + time)";
+    return false;
+  }
+  if (HasTime(header.space) && sd != 4)
+  {
+    error = "a space with time must have dimension 4";
+    return false;
+  }
+  const unsigned int spatialCoords = SpatialCoordinates(header);
+  if (sd > 0 && spatialCoords > 3)
+  {
+    error = "the space has dimension 4 without a time coordinate, expected at most 3 spatial "
+            "coordinates";
+    return false;
+  }
+
+  std::vector<int> spatial, other;
+  if (!ClassifyAxes(header, spatial, other, error))
+  {
+    return false;
+  }
   if (!other.empty())
   {
     const Axis& axis = header.axes[other[0]];
@@ -322,82 +498,9 @@ bool Interpret(
   // Geometry in the file's space, then in the output space.
   Eigen::Matrix3d columns = Eigen::Matrix3d::Identity();
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  if (sd > 0)
+  if (!SpatialGeometry(header, options, spatial, result, columns, origin, error))
   {
-    result.hasSpaceDirections = true;
-    for (std::size_t s = 0; s < spatial.size(); ++s)
-    {
-      const Axis& axis = header.axes[spatial[s]];
-      Eigen::Vector3d d = Eigen::Vector3d::Zero();
-      for (unsigned int c = 0; c < std::min(spatialCoords, 3u); ++c)
-        d[c] = axis.direction[c];
-      const double length = d.norm();
-      if (!(length >= options.minSpacing && length <= options.maxSpacing))
-      {
-        error = "axis " + std::to_string(spatial[s]) + " has a spacing of " +
-          std::to_string(length) + " (space direction " + Vec(d) + "), expected between " +
-          std::to_string(options.minSpacing) + " and " + std::to_string(options.maxSpacing);
-        return false;
-      }
-      result.spacing[s] = length;
-      columns.col(s) = d / length;
-    }
-    if (!header.origin.empty())
-    {
-      if (header.origin.size() != sd)
-      {
-        error = "the space origin has " + std::to_string(header.origin.size()) +
-          " coordinates, expected " + std::to_string(sd);
-        return false;
-      }
-      for (unsigned int c = 0; c < std::min(spatialCoords, 3u); ++c)
-        origin[c] = header.origin[c];
-      result.hasOrigin = true;
-    }
-  }
-  else
-  {
-    // Per-axis spacing and mins: the samples lie on the coordinate axes.
-    for (std::size_t s = 0; s < spatial.size(); ++s)
-    {
-      const Axis& axis = header.axes[spatial[s]];
-      const bool cell = axis.centering == Centering::Cell;
-      double step = axis.spacing;
-      if (!Finite(step) && Finite(axis.min) && Finite(axis.max))
-      {
-        const double intervals =
-          cell ? static_cast<double>(axis.size) : static_cast<double>(axis.size) - 1.0;
-        step = intervals > 0 ? (axis.max - axis.min) / intervals : std::nan("");
-      }
-      if (!Finite(step))
-      {
-        step = 1.0; // NRRD's default when nothing is said
-      }
-      const double length = std::abs(step);
-      if (!(length >= options.minSpacing && length <= options.maxSpacing))
-      {
-        error = "axis " + std::to_string(spatial[s]) + " has a spacing of " +
-          std::to_string(step) + ", expected a magnitude between " +
-          std::to_string(options.minSpacing) + " and " + std::to_string(options.maxSpacing);
-        return false;
-      }
-      result.spacing[s] = length;
-      columns(s, s) = step < 0 ? -1.0 : 1.0;
-      if (Finite(axis.min))
-      {
-        origin[s] = axis.min + (cell ? 0.5 * step : 0.0);
-        result.hasOrigin = true;
-      }
-    }
-  }
-  for (int c = 0; c < 3; ++c)
-  {
-    if (!(std::abs(origin[c]) <= options.maxOrigin))
-    {
-      error = "the origin " + Vec(origin) + " is not finite or beyond " +
-        std::to_string(options.maxOrigin);
-      return false;
-    }
+    return false;
   }
   // Independent directions: the volume of the unit frame (or the area for two axes).
   const int known = static_cast<int>(spatial.size());
@@ -414,55 +517,13 @@ bool Interpret(
   result.direction = S * columns;
   result.origin = S * origin;
 
-  // The measurement frame matters only for vectors and tensors (and a DWI's gradients).
-  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
-  if (!header.measurementFrame.empty())
+  if (!MeasurementFrameOf(header, options, result, error))
   {
-    if (header.measurementFrame.size() != sd)
-    {
-      error = "the measurement frame has " + std::to_string(header.measurementFrame.size()) +
-        " vectors, expected " + std::to_string(sd);
-      return false;
-    }
-    for (unsigned int col = 0; col < sd; ++col)
-    {
-      if (header.measurementFrame[col].size() != sd)
-      {
-        error = "measurement frame vector " + std::to_string(col) + " has " +
-          std::to_string(header.measurementFrame[col].size()) + " coordinates, expected " +
-          std::to_string(sd);
-        return false;
-      }
-      for (unsigned int row = 0; row < sd; ++row)
-      {
-        const double v = header.measurementFrame[col][row];
-        if (!Finite(v))
-        {
-          error = "the measurement frame is not finite";
-          return false;
-        }
-        if (col < 3 && row < 3)
-          M(row, col) = v;
-      }
-    }
-    if (sd == 2)
-    {
-      M(2, 2) = 1.0;
-    }
-    const double deviation = (M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    if (!(deviation <= options.frameTolerance))
-    {
-      std::ostringstream s;
-      s << "the measurement frame is not orthonormal (|M^T M - I| = " << deviation
-        << "), expected a rotation or a reflection";
-      error = s.str();
-      return false;
-    }
-    result.hasMeasurementFrame = true;
-    result.measurementFrame = M;
+    return false;
   }
   result.measurementFrameApplied = result.hasMeasurementFrame && options.applyMeasurementFrame;
-  result.valueRotation = result.measurementFrameApplied ? Eigen::Matrix3d(S * M) : S;
+  result.valueRotation =
+    result.measurementFrameApplied ? Eigen::Matrix3d(S * result.measurementFrame) : S;
   return true;
 }
 
@@ -513,156 +574,6 @@ const char* KindName(AxisKind kind)
     "3D-matrix", "3D-masked-matrix" };
   const int k = static_cast<int>(kind);
   return k >= 0 && k <= kLastAxisKind ? names[k] : "unknown";
-}
-
-Tensor RotateTensor(const Eigen::Matrix3d& rotation, const Tensor& d)
-{
-  return rotation * d * rotation.transpose();
-}
-
-void ConvertTensor(const double* values, Content content, const Eigen::Matrix3d& rotation,
-  double out9[9], double& confidence)
-{
-  const bool masked = IsMasked(content);
-  confidence = masked ? values[0] : 1.0;
-  const double* v = values + (masked ? 1 : 0);
-  Tensor d;
-  const bool symmetric =
-    content == Content::SymmetricTensor || content == Content::MaskedSymmetricTensor;
-  if (symmetric)
-  {
-    d = ReadTensor(v, ComponentOrder::Nrrd6);
-  }
-  else
-  {
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c)
-        d(r, c) = v[3 * r + c];
-  }
-  Tensor out = RotateTensor(rotation, d);
-  if (symmetric)
-  {
-    out = 0.5 * (out + out.transpose()).eval(); // round-off must not break the symmetry
-  }
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      out9[3 * r + c] = out(r, c);
-}
-
-DwiStatus ParseDwi(const std::vector<std::pair<std::string, std::string>>& keyValues,
-  std::size_t volumes, DwiTable& table, std::string& error)
-{
-  table = DwiTable();
-  bool isDwi = false;
-  bool haveB = false;
-  std::map<std::size_t, Eigen::Vector3d> gradients;
-  std::map<std::size_t, std::size_t> repeats;
-  auto parseIndex = [](const std::string& digits, std::size_t& index) {
-    if (digits.empty() || digits.size() > 9 ||
-      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-      return false;
-    index = static_cast<std::size_t>(std::stoul(digits));
-    return true;
-  };
-  for (const auto& kv : keyValues)
-  {
-    const std::string& key = kv.first;
-    const std::string& value = kv.second;
-    if (key == "modality")
-    {
-      isDwi = value.find("DWMRI") != std::string::npos;
-    }
-    else if (key == "DWMRI_b-value")
-    {
-      std::istringstream s(value);
-      if (!(s >> table.bValue) || !Finite(table.bValue) || table.bValue < 0)
-      {
-        error = "DWMRI_b-value '" + value + "' is not a non-negative number";
-        return DwiStatus::Error;
-      }
-      haveB = true;
-    }
-    else if (key.rfind("DWMRI_gradient_", 0) == 0)
-    {
-      std::size_t index;
-      if (!parseIndex(key.substr(15), index))
-      {
-        error = "cannot read the index of key '" + key + "'";
-        return DwiStatus::Error;
-      }
-      std::istringstream s(value);
-      Eigen::Vector3d g;
-      if (!(s >> g[0] >> g[1] >> g[2]) || !g.allFinite())
-      {
-        error = key + " '" + value + "' is not three finite numbers";
-        return DwiStatus::Error;
-      }
-      gradients[index] = g;
-    }
-    else if (key.rfind("DWMRI_NEX_", 0) == 0)
-    {
-      std::size_t index, count = 0;
-      if (!parseIndex(key.substr(10), index) || !parseIndex(value, count) || count == 0)
-      {
-        error = key + " '" + value + "' is not a positive repeat count";
-        return DwiStatus::Error;
-      }
-      repeats[index] = count;
-    }
-  }
-  if (!isDwi)
-  {
-    return DwiStatus::NotDwi;
-  }
-  if (!haveB)
-  {
-    error = "the DWI header has no DWMRI_b-value";
-    return DwiStatus::Error;
-  }
-  // DWMRI_NEX_i = n: gradient i stands for itself and the n - 1 volumes after it.
-  for (const auto& r : repeats)
-  {
-    auto source = gradients.find(r.first);
-    if (source == gradients.end())
-    {
-      error = "DWMRI_NEX_" + std::to_string(r.first) + " repeats a gradient that is not given";
-      return DwiStatus::Error;
-    }
-    for (std::size_t k = 1; k < r.second && r.first + k < volumes; ++k)
-    {
-      if (gradients.count(r.first + k) == 0)
-        gradients[r.first + k] = source->second;
-    }
-  }
-  for (std::size_t i = 0; i < volumes; ++i)
-  {
-    auto g = gradients.find(i);
-    if (g == gradients.end())
-    {
-      error = "the DWI header has no gradient for volume " + std::to_string(i) + " of " +
-        std::to_string(volumes);
-      return DwiStatus::Error;
-    }
-    table.gradients.push_back(g->second);
-  }
-  if (gradients.size() != volumes)
-  {
-    error = "the DWI header has " + std::to_string(gradients.size()) +
-      " gradients for " + std::to_string(volumes) + " volumes";
-    return DwiStatus::Error;
-  }
-  // NA-MIC convention: DWMRI_b-value belongs to the longest gradient, shorter ones scale it
-  // by their squared relative length. Directions are returned with unit length (0 for b = 0).
-  double longest = 0;
-  for (const Eigen::Vector3d& g : table.gradients)
-    longest = std::max(longest, g.norm());
-  for (Eigen::Vector3d& g : table.gradients)
-  {
-    const double length = g.norm();
-    table.bValues.push_back(longest > 0 ? table.bValue * (length / longest) * (length / longest) : 0.0);
-    g = length > 0 ? Eigen::Vector3d(g / length) : Eigen::Vector3d::Zero();
-  }
-  return DwiStatus::Ok;
 }
 } // namespace nrrd
 } // namespace dti

@@ -147,7 +147,8 @@ struct Options
 {
   /// Express the output in RAS (true) or keep the coordinates of the file's own space.
   bool outputInRAS = true;
-  /// Rotate vectors and tensors by the measurement frame (false: take them as world-oriented).
+  /// Rotate vectors and tensors by the measurement frame (false: take them as world-oriented;
+  /// the frame is then not checked either, so a singular or malformed frame is no error).
   bool applyMeasurementFrame = true;
   /// Largest accepted number of voxels, and of values (voxels x components).
   std::uint64_t maxPoints = (std::uint64_t{ 1 } << 31) - 1;
