@@ -14,7 +14,13 @@ vtk_module_add_module(DTIFibers::Filters
   PRIVATE_CLASSES
     vtkDTITensorArrays
     vtkDTIMemoryBudget
+    vtkDTIFiberOutput
     vtkDTINrrdReaderChecks)
+# vtkDTIFiberTracking's second translation unit and private header.
+vtk_module_sources(DTIFibers::Filters
+  PRIVATE
+    vtkDTIFiberTrackingResults.cxx
+    vtkDTIFiberSeeds.h)
 vtk_module_link(DTIFibers::Filters PRIVATE DTICore)
 # vtkDTINrrdReader parses NRRD with Teem's nrrd library (Debian libteem-dev). Found by hand:
 # Debian's TeemConfig.cmake imports the library from the package's own build folder.

@@ -2,172 +2,118 @@
 
 #include "DTIEigenSystem.h"
 #include "DTIMeasures.h"
+#include "DTIRandom.h"
 #include "DTITensorField.h"
 #include "DTITracker.h"
+#include "vtkDTIFiberOutput.h"
+#include "vtkDTIFiberSeeds.h"
+#include "vtkDTIMemoryBudget.h"
 #include "vtkDTITensorArrays.h"
 
-#include <vtkCellArray.h>
-#include <vtkCellData.h>
 #include <vtkDataSet.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
-#include <vtkIdTypeArray.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
+#include <vtkInformationIntegerKey.h>
+#include <vtkInformationIntegerRequestKey.h>
 #include <vtkInformationVector.h>
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
-#include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSMPThreadLocal.h>
 #include <vtkSMPTools.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
-#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <new>
+#include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 vtkStandardNewMacro(vtkDTIFiberTracking);
+vtkInformationKeyMacro(vtkDTIFiberTracking, DATA_TENSORS, Integer);
 
 namespace
 {
 using dti::Vector3;
 
-// splitmix64: the jitter of seed k of voxel v is a pure function of (RandomSeed, v, k), so it
-// does not depend on the thread that draws it.
-std::uint64_t SplitMix(std::uint64_t z)
+// The request key of REQUEST_TENSORS: its DataKey records, in the output's information, what
+// the last execution was asked for, so that a new request re-executes the filter.
+class TensorRequestKey : public vtkInformationIntegerRequestKey
 {
-  z += 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-double Uniform01(std::uint64_t key)
-{
-  return static_cast<double>(SplitMix(key) >> 11) * (1.0 / 9007199254740992.0);
-}
-
-// The seeds, generated on demand from their index (nothing per seed is stored).
-struct Seeds
-{
-  vtkDataSet* source = nullptr; // points of the seed source, or null: built-in seeding
-  const dti::TensorGrid* grid = nullptr;
-  std::array<int, 3> lo{ { 0, 0, 0 } }, count{ { 0, 0, 0 } }; // voxel range of the region
-  int perVoxel = 1;
-  std::uint64_t key = 0;
-
-  vtkIdType Size() const
+public:
+  TensorRequestKey()
+    : vtkInformationIntegerRequestKey("REQUEST_TENSORS", "vtkDTIFiberTracking")
   {
-    if (this->source)
-      return this->source->GetNumberOfPoints();
-    return static_cast<vtkIdType>(this->count[0]) * this->count[1] * this->count[2] *
-      this->perVoxel;
-  }
-
-  Vector3 At(vtkIdType s) const
-  {
-    if (this->source)
-    {
-      double x[3];
-      this->source->GetPoint(s, x);
-      return Vector3(x[0], x[1], x[2]);
-    }
-    const vtkIdType v = s / this->perVoxel;
-    const int k = static_cast<int>(s % this->perVoxel);
-    const vtkIdType i = v % this->count[0];
-    const vtkIdType j = (v / this->count[0]) % this->count[1];
-    const vtkIdType l = v / (static_cast<vtkIdType>(this->count[0]) * this->count[1]);
-    Vector3 ijk(this->lo[0] + i, this->lo[1] + j, this->lo[2] + l);
-    if (this->perVoxel > 1)
-    {
-      const std::uint64_t base = SplitMix(this->key ^ SplitMix(static_cast<std::uint64_t>(s)));
-      const std::array<int, 3>& n = this->grid->Dimensions();
-      for (int a = 0; a < 3; ++a)
-      {
-        // Uniform in the voxel's box, clipped to the domain (see DTITensorField.h).
-        const double low = n[a] == 1 ? -0.5 : std::max(ijk[a] - 0.5, 0.0);
-        const double high = n[a] == 1 ? 0.5 : std::min(ijk[a] + 0.5, n[a] - 1.0);
-        ijk[a] = low + (high - low) * Uniform01(base + static_cast<std::uint64_t>(a));
-      }
-    }
-    return this->grid->IndexToWorld(ijk);
+    this->DataKey = vtkDTIFiberTracking::DATA_TENSORS();
   }
 };
 
-struct Record
+std::string Number(double x)
 {
-  dti::FiberResult result;
-  const dti::FiberBuffer* buffer = nullptr;
-};
-
-// The whole output, in seed order, before it becomes VTK arrays.
-struct Output
-{
-  std::vector<double> points, arc, tensors, fa, length;
-  std::vector<vtkIdType> offsets{ 0 }, seedIds;
-  std::vector<unsigned char> reasons;
-  std::array<vtkIdType, dti::kTerminationCount + 1> rejected{};
-  vtkIdType steps = 0, retried = 0, adaptiveSteps = 0, shortFibers = 0;
-  double errorSum = 0.0, errorMax = 0.0;
-
-  void Append(vtkIdType seed, const Record& rec)
-  {
-    const dti::FiberResult& r = rec.result;
-    this->steps += r.steps;
-    this->retried += r.rejectedSteps;
-    if (!r.kept)
-    {
-      if (r.tooShort)
-        ++this->shortFibers;
-      else
-        ++this->rejected[std::min<int>(static_cast<int>(r.rejection), dti::kTerminationCount)];
-      return;
-    }
-    const dti::FiberBuffer& b = *rec.buffer;
-    const std::size_t f = r.firstPoint, n = r.pointCount;
-    this->points.insert(this->points.end(), b.points.begin() + 3 * f, b.points.begin() + 3 * (f + n));
-    this->arc.insert(this->arc.end(), b.arcLength.begin() + f, b.arcLength.begin() + f + n);
-    if (!b.tensors.empty())
-      this->tensors.insert(this->tensors.end(), b.tensors.begin() + 6 * f, b.tensors.begin() + 6 * (f + n));
-    if (!b.fa.empty())
-      this->fa.insert(this->fa.end(), b.fa.begin() + f, b.fa.begin() + f + n);
-    this->offsets.push_back(this->offsets.back() + static_cast<vtkIdType>(n));
-    this->seedIds.push_back(seed);
-    this->length.push_back(r.length);
-    this->reasons.push_back(static_cast<unsigned char>(r.startReason));
-    this->reasons.push_back(static_cast<unsigned char>(r.endReason));
-    this->adaptiveSteps += r.steps;
-    this->errorSum += r.errorSum;
-    this->errorMax = std::max(this->errorMax, r.errorMax);
-  }
-};
-
-dti::Tensor TensorOf(const double* t)
-{
-  dti::Tensor d;
-  d << t[0], t[3], t[5], t[3], t[1], t[4], t[5], t[4], t[2];
-  return d;
+  std::ostringstream text;
+  text << x; // %g-like: 1e-12, not 0.000000
+  return text.str();
 }
 
-template <class T>
-vtkSmartPointer<vtkDoubleArray> DoubleArray(const char* name, int components, const T& values)
+// Copies the tensors into the grid (6 doubles a voxel), typed, in parallel; marks non-finite
+// voxels. Non-positive-definite tensors are judged where they are used, on the interpolated
+// tensor (DTITracker.h), so identical physics gives identical fibers whatever cell a point on
+// a voxel face is located in.
+template <class Array>
+double ComponentOf(Array* a, vtkIdType v, int c)
 {
-  auto a = vtkSmartPointer<vtkDoubleArray>::New();
-  a->SetName(name);
-  a->SetNumberOfComponents(components);
-  a->SetNumberOfTuples(static_cast<vtkIdType>(values.size() / components));
-  std::copy(values.begin(), values.end(), a->GetPointer(0));
-  return a;
+  return static_cast<double>(a->GetTypedComponent(v, c)); // float, double: no virtual call
+}
+inline double ComponentOf(vtkDataArray* a, vtkIdType v, int c)
+{
+  return a->GetComponent(v, c); // other types
+}
+
+template <class Array>
+void FillGrid(Array* tensors, dti::ComponentOrder order, dti::TensorGrid& grid)
+{
+  const vtkIdType voxels = tensors->GetNumberOfTuples();
+  const int n = tensors->GetNumberOfComponents();
+  vtkSMPTools::For(0, voxels, [&](vtkIdType begin, vtkIdType end) {
+    double values[9];
+    for (vtkIdType v = begin; v < end; ++v)
+    {
+      for (int c = 0; c < n; ++c)
+        values[c] = ComponentOf(tensors, v, c);
+      grid.SetTensor(static_cast<std::size_t>(v), dti::ReadTensor(values, order));
+    }
+    grid.ClassifyVoxels(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
+  });
+}
+
+// The largest number of points one seed can give: both halves at their step and length limits.
+double PointsPerSeedBound(const dti::TrackingParameters& p)
+{
+  const double smallest =
+    p.integrator == dti::Integrator::RungeKutta45 ? p.minimumStepSize : p.stepSize;
+  const double perHalf = std::min(static_cast<double>(p.maximumSteps),
+    std::ceil(p.maximumLength / smallest) + 1.0);
+  return 2.0 * perHalf + 1.0;
 }
 } // namespace
+
+vtkInformationIntegerRequestKey* vtkDTIFiberTracking::REQUEST_TENSORS()
+{
+  static vtkInformationIntegerRequestKey* key = new TensorRequestKey;
+  return key;
+}
 
 vtkDTIFiberTracking::vtkDTIFiberTracking()
 {
@@ -198,50 +144,71 @@ int vtkDTIFiberTracking::FillInputPortInformation(int port, vtkInformation* info
   return 1;
 }
 
+int vtkDTIFiberTracking::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  // Both inputs whole: the tensor volume (a fiber goes anywhere in it) and the seed source,
+  // whose extent has nothing to do with the volume's (a seed image of another size).
+  for (int port = 0; port < 2; ++port)
+  {
+    if (inputVector[port]->GetNumberOfInformationObjects() == 0)
+      continue;
+    vtkInformation* in = inputVector[port]->GetInformationObject(0);
+    // REQUEST_TENSORS is answered here; upstream it would only re-execute the sources.
+    in->Remove(REQUEST_TENSORS());
+    if (in->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    {
+      in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+        in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+    }
+  }
+  return 1;
+}
+
 bool vtkDTIFiberTracking::CheckParameters()
 {
-  auto fail = [this](const std::string& what) {
-    vtkErrorMacro(<< what);
+  std::string why;
+  auto range = [&why](const char* name, double value, double low, double high, const char* unit) {
+    if (std::isfinite(value) && value >= low && value <= high)
+      return true;
+    why = std::string(name) + " is " + Number(value) + ": expected " + Number(low) + " to " +
+      Number(high) + unit + ".";
     return false;
   };
-  auto finite = [](double x) { return std::isfinite(x); };
-  if (this->SeedingMode != SEED_VOLUME && this->SeedingMode != SEED_SLICE)
-    return fail("SeedingMode is " + std::to_string(this->SeedingMode) + ": expected 0 (volume) or 1 (slice).");
-  if (this->SeedSliceAxis < 0 || this->SeedSliceAxis > 2)
-    return fail("SeedSliceAxis is " + std::to_string(this->SeedSliceAxis) + ": expected 0 (x), 1 (y) or 2 (z).");
-  if (this->SeedSliceIndex < -1)
-    return fail("SeedSliceIndex is " + std::to_string(this->SeedSliceIndex) + ": expected -1 (middle) or a slice index.");
-  if (this->SeedsPerVoxel < 1 || this->SeedsPerVoxel > 1000)
-    return fail("SeedsPerVoxel is " + std::to_string(this->SeedsPerVoxel) + ": expected 1 to 1000.");
-  if (this->IntegrationMethod < EULER || this->IntegrationMethod > RUNGE_KUTTA_45)
-    return fail("IntegrationMethod is " + std::to_string(this->IntegrationMethod) + ": expected 0 (Euler), 1 (RK2), 2 (RK4) or 3 (RK45).");
-  if (this->StepUnit != MILLIMETRES && this->StepUnit != VOXELS)
-    return fail("StepUnit is " + std::to_string(this->StepUnit) + ": expected 0 (mm) or 1 (voxels).");
-  if (!finite(this->StepSize) || this->StepSize <= 0)
-    return fail("StepSize is " + std::to_string(this->StepSize) + ": expected a finite value > 0.");
-  if (!finite(this->MinimumStepSize) || this->MinimumStepSize <= 0 ||
-    !finite(this->MaximumStepSize) || this->MaximumStepSize < this->MinimumStepSize)
-    return fail("MinimumStepSize and MaximumStepSize are " + std::to_string(this->MinimumStepSize) +
-      " and " + std::to_string(this->MaximumStepSize) + ": expected 0 < minimum <= maximum, finite.");
-  if (!finite(this->Tolerance) || this->Tolerance <= 0)
-    return fail("Tolerance is " + std::to_string(this->Tolerance) + ": expected a finite value > 0.");
-  if (this->StoppingMeasure != FA && this->StoppingMeasure != CL)
-    return fail("StoppingMeasure is " + std::to_string(this->StoppingMeasure) + ": expected 0 (FA) or 1 (cl).");
-  if (!finite(this->StoppingThreshold) || this->StoppingThreshold < 0 || this->StoppingThreshold > 1)
-    return fail("StoppingThreshold is " + std::to_string(this->StoppingThreshold) + ": expected a value in [0, 1].");
-  if (!finite(this->MaximumAngle) || this->MaximumAngle <= 0 || this->MaximumAngle > 90)
-    return fail("MaximumAngle is " + std::to_string(this->MaximumAngle) + ": expected degrees in (0, 90].");
-  if (!finite(this->MaximumLength) || this->MaximumLength <= 0)
-    return fail("MaximumLength is " + std::to_string(this->MaximumLength) + ": expected a finite length > 0 (mm).");
-  if (!finite(this->MinimumLength) || this->MinimumLength < 0)
-    return fail("MinimumLength is " + std::to_string(this->MinimumLength) + ": expected a finite length >= 0 (mm).");
-  if (this->MaximumNumberOfSteps < 1)
-    return fail("MaximumNumberOfSteps is " + std::to_string(this->MaximumNumberOfSteps) + ": expected at least 1.");
-  if (this->TrackingDirection < BOTH || this->TrackingDirection > BACKWARD)
-    return fail("TrackingDirection is " + std::to_string(this->TrackingDirection) + ": expected 0 (both), 1 (forward) or 2 (backward).");
-  if (!finite(this->NegativeEigenvalueTolerance) || this->NegativeEigenvalueTolerance < 0)
-    return fail("NegativeEigenvalueTolerance is " + std::to_string(this->NegativeEigenvalueTolerance) + ": expected a finite value >= 0.");
-  return true;
+  auto choice = [&why](const char* name, int value, int count, const char* names) {
+    if (value >= 0 && value < count)
+      return true;
+    why = std::string(name) + " is " + std::to_string(value) + ": expected " + names + ".";
+    return false;
+  };
+  // The ranges are those documented in Plugin/DTIFiberTracking.xml: beyond them a seed can
+  // run for minutes and gigabytes (MaximumNumberOfSteps 2^31, StepSize 1e-12).
+  const bool ok = choice("SeedingMode", this->SeedingMode, 2, "0 (volume) or 1 (slice)") &&
+    choice("SeedSliceAxis", this->SeedSliceAxis, 3, "0 (x), 1 (y) or 2 (z)") &&
+    range("SeedSliceIndex", this->SeedSliceIndex, -1, 1e9, " (-1: the middle slice)") &&
+    range("SeedsPerVoxel", this->SeedsPerVoxel, 1, 1000, "") &&
+    choice("IntegrationMethod", this->IntegrationMethod, 4,
+      "0 (Euler), 1 (RK2), 2 (RK4) or 3 (RK45)") &&
+    choice("StepUnit", this->StepUnit, 2, "0 (mm) or 1 (voxels)") &&
+    range("StepSize", this->StepSize, 1e-4, 10, " (in the Step Unit)") &&
+    range("MinimumStepSize", this->MinimumStepSize, 1e-4, 10, " (in the Step Unit)") &&
+    range("MaximumStepSize", this->MaximumStepSize, this->MinimumStepSize, 100,
+      " (at least MinimumStepSize)") &&
+    range("Tolerance", this->Tolerance, 1e-12, 1, " (in the Step Unit)") &&
+    choice("StoppingMeasure", this->StoppingMeasure, 2, "0 (FA) or 1 (cl)") &&
+    range("StoppingThreshold", this->StoppingThreshold, 0, 1, "") &&
+    range("MaximumAngle", this->MaximumAngle, 0.01, 90, " degrees") &&
+    range("MaximumLength", this->MaximumLength, 0.001, 10000, " mm") &&
+    range("MinimumLength", this->MinimumLength, 0, 2 * this->MaximumLength,
+      " mm (a fiber is at most twice MaximumLength long)") &&
+    range("MaximumNumberOfSteps", this->MaximumNumberOfSteps, 1, 1000000, "") &&
+    choice("TrackingDirection", this->TrackingDirection, 3,
+      "0 (both), 1 (forward) or 2 (backward)") &&
+    range("NegativeEigenvalueTolerance", this->NegativeEigenvalueTolerance, 0, 1, "") &&
+    choice("OutputPrecision", this->OutputPrecision, 2, "0 (single) or 1 (double)");
+  if (!ok)
+    vtkErrorMacro(<< why);
+  return ok;
 }
 
 int vtkDTIFiberTracking::RequestData(
@@ -251,22 +218,53 @@ int vtkDTIFiberTracking::RequestData(
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkDataSet* source = vtkDataSet::GetData(inputVector[1], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
   if (!image || !output)
   {
     vtkErrorMacro("Expected a vtkImageData on input 0 and a vtkPolyData output.");
     return 0;
   }
-  if (!this->CheckParameters())
+  if (!this->CheckParameters() || image->GetNumberOfPoints() == 0)
+    return 1; // an error reported, or an empty image (no fibers, not an error)
+  try
   {
-    return 1; // error reported; empty output
+    dti::TensorGrid grid;
+    if (!this->BuildGrid(image, inputVector, grid) || !this->ApplyMask(image, grid))
+      return 1;
+    dtivtk::FiberSeeds seeds;
+    if (!this->MakeSeeds(image, source, grid, seeds))
+      return 1;
+    const bool requested = outInfo->Has(REQUEST_TENSORS()) && outInfo->Get(REQUEST_TENSORS());
+    const dti::TrackingParameters p = this->Parameters(grid, requested);
+    dtivtk::FiberOutputOptions options;
+    options.doublePrecision = this->OutputPrecision == DOUBLE_PRECISION;
+    options.tensors = p.recordTensors;
+    options.fa = this->ComputeFA;
+    options.arcLength = this->ComputeArcLength;
+    dtivtk::FiberOutput fibers(options);
+    const auto trackingStart = std::chrono::steady_clock::now();
+    if (!this->Track(grid, p, seeds, fibers))
+      return 1;
+    const double trackingTime =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - trackingStart).count();
+    this->WriteEigenOutputs(fibers, output);
+    fibers.MoveTo(output, this->ComputeTensors || requested);
+    this->WriteStatistics(fibers, seeds.Size(), p, trackingTime, start, output);
+    this->ReportEmpty(fibers, seeds.Size(), output);
   }
-  const vtkIdType voxels = image->GetNumberOfPoints();
-  if (voxels == 0)
+  catch (const std::bad_alloc&)
   {
-    return 1; // an empty image: no fibers, not an error
+    output->Initialize();
+    vtkErrorMacro("Out of memory while tracking fibers: the output is left empty. Reduce the "
+                  "seeds or MaximumLength, or free memory.");
   }
+  return 1;
+}
 
-  // --- The tensor field, copied once into the core's contiguous grid. ---
+bool vtkDTIFiberTracking::BuildGrid(
+  vtkImageData* image, vtkInformationVector** inputVector, dti::TensorGrid& grid)
+{
+  const vtkIdType voxels = image->GetNumberOfPoints();
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
   vtkDataArray* tensors = this->GetInputArrayToProcess(0, inputVector, association);
   const char* selected = this->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME());
@@ -279,74 +277,80 @@ int vtkDTIFiberTracking::RequestData(
   if (!dtivtk::CheckTensorArray(tensors, why))
   {
     vtkErrorMacro("Cannot track fibers: " << why << ".");
-    return 1;
+    return false;
   }
   if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS ||
     tensors->GetNumberOfTuples() != voxels)
   {
     vtkErrorMacro("Cannot track fibers: the tensor array '"
       << tensors->GetName() << "' must be a point array with one tensor per voxel (" << voxels
-      << "); trilinear interpolation needs values at the voxel centres.");
-    return 1;
+      << "); trilinear interpolation needs values at the voxel centres (Cell Data to Point "
+         "Data makes one from a cell array).");
+    return false;
   }
   int dims[3];
   image->GetDimensions(dims);
   std::array<double, 9> direction;
   std::copy(image->GetDirectionMatrix()->GetData(), image->GetDirectionMatrix()->GetData() + 9,
     direction.begin());
-  dti::TensorGrid grid;
-  if (!grid.SetGeometry({ { dims[0], dims[1], dims[2] } },
-        { { image->GetOrigin()[0], image->GetOrigin()[1], image->GetOrigin()[2] } },
-        { { image->GetSpacing()[0], image->GetSpacing()[1], image->GetSpacing()[2] } }, direction,
-        why))
+  const double* o = image->GetOrigin();
+  const double* s = image->GetSpacing();
+  if (!grid.SetGeometry({ { dims[0], dims[1], dims[2] } }, { { o[0], o[1], o[2] } },
+        { { s[0], s[1], s[2] } }, direction, why))
   {
     vtkErrorMacro("Cannot track fibers: " << why << ".");
-    return 1;
+    return false;
   }
   const dti::ComponentOrder order = dtivtk::TensorOrder(tensors);
-  const double tolerance = this->NegativeEigenvalueTolerance;
-  vtkSMPTools::For(0, voxels, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType v = begin; v < end; ++v)
-      grid.SetTensor(static_cast<std::size_t>(v), dtivtk::ReadTensor(tensors, v, order));
-    grid.ClassifyVoxels(static_cast<std::size_t>(begin), static_cast<std::size_t>(end), tolerance);
-  });
-  const std::size_t invalid = grid.FinishValidity();
-  if (invalid > 0)
+  if (auto* f = vtkFloatArray::FastDownCast(tensors))
+    FillGrid(f, order, grid);
+  else if (auto* d = vtkDoubleArray::FastDownCast(tensors))
+    FillGrid(d, order, grid);
+  else
+    FillGrid(tensors, order, grid);
+  if (const std::size_t invalid = grid.FinishValidity())
   {
     vtkWarningMacro(<< invalid << " of " << voxels << " tensors of '" << tensors->GetName()
-                    << "' are NaN, Inf or have an eigenvalue below -" << tolerance
-                    << " x the largest: fibers stop before the cells around them.");
+                    << "' are NaN or Inf: fibers stop before the cells around them.");
   }
+  return true;
+}
 
-  // --- Optional mask (seeding and stopping). ---
-  const std::string maskName = this->MaskArray ? this->MaskArray : "";
-  if (!maskName.empty() && maskName != "None") // "None": the panel's entry for no mask
+bool vtkDTIFiberTracking::ApplyMask(vtkImageData* image, dti::TensorGrid& grid)
+{
+  const std::string name = this->MaskArray ? this->MaskArray : "";
+  if (name.empty() || name == "None") // "None": the panel's entry for no mask
+    return true;
+  vtkDataArray* mask = image->GetPointData()->GetArray(name.c_str());
+  if (!mask || mask->GetNumberOfComponents() != 1)
   {
-    vtkDataArray* mask = image->GetPointData()->GetArray(maskName.c_str());
-    if (!mask || mask->GetNumberOfComponents() != 1)
-    {
-      vtkErrorMacro("Cannot track fibers: the mask array '"
-        << maskName << "' is " << (mask ? "not a 1-component point array" : "not a point array of the image")
-        << ": expected one value per voxel, non-zero inside.");
-      return 1;
-    }
-    std::vector<unsigned char>& m = grid.Mask();
-    m.resize(static_cast<std::size_t>(voxels));
-    vtkSMPTools::For(0, voxels, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType v = begin; v < end; ++v)
-      {
-        const double value = mask->GetComponent(v, 0);
-        m[v] = std::isfinite(value) && value != 0.0 ? 1 : 0;
-      }
-    });
+    vtkErrorMacro("Cannot track fibers: the mask array '"
+      << name << "' is " << (mask ? "not a 1-component point array" : "not a point array of the image")
+      << ": expected one value per voxel, non-zero inside.");
+    return false;
   }
+  std::vector<unsigned char>& m = grid.Mask();
+  m.resize(static_cast<std::size_t>(image->GetNumberOfPoints()));
+  vtkSMPTools::For(0, image->GetNumberOfPoints(), [&](vtkIdType begin, vtkIdType end) {
+    for (vtkIdType v = begin; v < end; ++v)
+    {
+      const double value = mask->GetComponent(v, 0);
+      m[v] = std::isfinite(value) && value != 0.0 ? 1 : 0;
+    }
+  });
+  return true;
+}
 
-  // --- Seeds. ---
-  Seeds seeds;
+bool vtkDTIFiberTracking::MakeSeeds(
+  vtkImageData* image, vtkDataSet* source, const dti::TensorGrid& grid, dtivtk::FiberSeeds& seeds)
+{
+  int dims[3];
+  image->GetDimensions(dims);
   seeds.grid = &grid;
   seeds.source = source;
   seeds.perVoxel = this->SeedsPerVoxel;
-  seeds.key = SplitMix(static_cast<std::uint64_t>(static_cast<std::uint32_t>(this->RandomSeed)));
+  seeds.key =
+    dti::SplitMix64(static_cast<std::uint64_t>(static_cast<std::uint32_t>(this->RandomSeed)));
   seeds.count = { { dims[0], dims[1], dims[2] } };
   if (!source && this->SeedingMode == SEED_SLICE)
   {
@@ -356,14 +360,17 @@ int vtkDTIFiberTracking::RequestData(
     {
       vtkErrorMacro("SeedSliceIndex is " << index << " but the image has " << dims[axis]
                                          << " slices along axis " << axis << ".");
-      return 1;
+      return false;
     }
     seeds.lo[axis] = index;
     seeds.count[axis] = 1;
   }
-  const vtkIdType seedCount = seeds.Size();
+  return true;
+}
 
-  // --- Tracking: blocks one after the other (progress, abort), seeds in parallel within. ---
+dti::TrackingParameters vtkDTIFiberTracking::Parameters(
+  const dti::TensorGrid& grid, bool tensorsRequested) const
+{
   dti::TrackingParameters p;
   const double unit = this->StepUnit == VOXELS ? grid.MinimumSpacing() : 1.0;
   p.integrator = static_cast<dti::Integrator>(this->IntegrationMethod);
@@ -379,219 +386,109 @@ int vtkDTIFiberTracking::RequestData(
   p.maximumSteps = this->MaximumNumberOfSteps;
   p.forward = this->TrackingDirection != BACKWARD;
   p.backward = this->TrackingDirection != FORWARD;
-  p.negativeTolerance = tolerance;
-  const bool eigenOutputs = this->ComputeEigenvalues || this->ComputeE1 || this->ComputeE2 ||
-    this->ComputeE3 || this->ComputeCl || this->ComputeCp || this->ComputeCs ||
-    this->ComputeNormalizedEigenvalues;
-  p.recordTensors = this->ComputeTensors || eigenOutputs;
+  p.negativeTolerance = this->NegativeEigenvalueTolerance;
+  p.recordTensors = this->ComputeTensors || tensorsRequested || this->EigenOutputs();
   p.recordFA = this->ComputeFA;
-  const dti::Tracker<dti::TensorGrid> tracker(grid, p);
+  return p;
+}
 
-  const auto trackingStart = std::chrono::steady_clock::now();
-  Output out;
+bool vtkDTIFiberTracking::EigenOutputs() const
+{
+  return this->ComputeEigenvalues || this->ComputeE1 || this->ComputeE2 || this->ComputeE3 ||
+    this->ComputeCl || this->ComputeCp || this->ComputeCs || this->ComputeNormalizedEigenvalues;
+}
+
+bool vtkDTIFiberTracking::CheckReach(const dti::TensorGrid& grid, const dti::TrackingParameters& p)
+{
+  // The farthest corner of the volume: a step must stay far above the rounding of positions
+  // there (double: 2^-52 relative), or every fiber is copies of its seed.
+  const std::array<int, 3>& n = grid.Dimensions();
+  double reach = 0.0;
+  for (int c = 0; c < 8; ++c)
+  {
+    const Vector3 corner = grid.IndexToWorld(
+      Vector3((c & 1) * (n[0] - 1.0), ((c >> 1) & 1) * (n[1] - 1.0), ((c >> 2) & 1) * (n[2] - 1.0)));
+    reach = std::max(reach, corner.cwiseAbs().maxCoeff());
+  }
+  const double step =
+    p.integrator == dti::Integrator::RungeKutta45 ? p.minimumStepSize : p.stepSize;
+  if (!(reach / step < 4294967296.0)) // 2^32: a step resolved to 2^-20 of itself
+  {
+    vtkErrorMacro("Cannot track fibers: the volume reaches " << Number(reach)
+      << " mm from the origin, where positions cannot resolve a step of " << Number(step)
+      << " mm (double precision); expected coordinates below " << Number(step * 4294967296.0)
+      << " mm: move the image's origin nearer to 0.");
+    return false;
+  }
+  if (this->OutputPrecision == SINGLE_PRECISION && reach / step > 65536.0)
+  {
+    vtkWarningMacro("The volume reaches " << Number(reach) << " mm from the origin: single "
+      "precision points resolve a step of " << Number(step) << " mm only to 1/"
+      << Number(std::floor(16777216.0 * step / reach)) << "; set OutputPrecision to Double.");
+  }
+  return true;
+}
+
+bool vtkDTIFiberTracking::Track(const dti::TensorGrid& grid, const dti::TrackingParameters& p,
+  const dtivtk::FiberSeeds& seeds, dtivtk::FiberOutput& fibers)
+{
+  if (!this->CheckReach(grid, p))
+    return false;
+  const vtkIdType seedCount = seeds.Size();
+  // Memory: the threads' buffers hold one block in double precision (88 bytes a point at
+  // most); a block is small enough that its worst case fits an eighth of the budget.
+  const double perSeed = PointsPerSeedBound(p) * 88.0;
+  const double budget = static_cast<double>(dtivtk::MemoryBudget());
+  const vtkIdType blockSize = std::max<vtkIdType>(16,
+    std::min<vtkIdType>(std::max<vtkIdType>(4096, seedCount / 50),
+      static_cast<vtkIdType>(std::min(1e9, budget / 8 / perSeed))));
+  const double worst = perSeed / 88.0 * static_cast<double>(seedCount) * 24.0;
+  if (worst > budget)
+  {
+    vtkWarningMacro("Up to " << Number(perSeed / 88.0 * seedCount) << " points ("
+      << dtivtk::FormatBytes(worst) << ") may come out of " << seedCount
+      << " seeds with these limits; the filter stops with an error if the output outgrows "
+      << dtivtk::FormatBytes(budget) << ".");
+  }
+  const dti::Tracker<dti::TensorGrid> tracker(grid, p);
   vtkSMPThreadLocal<dti::FiberBuffer> buffers;
-  const vtkIdType blockSize = std::max<vtkIdType>(4096, seedCount / 50);
-  std::vector<Record> records(static_cast<std::size_t>(std::min(blockSize, seedCount)));
-  bool aborted = false;
+  std::vector<dtivtk::FiberRecord> records(static_cast<std::size_t>(std::min(blockSize, seedCount)));
+  std::atomic<bool> outOfMemory(false);
+  std::string why;
   for (vtkIdType first = 0; first < seedCount; first += blockSize)
   {
     if (this->CheckAbort())
-    {
-      aborted = true;
-      break;
-    }
+      return false; // aborted: empty output
     const vtkIdType last = std::min(seedCount, first + blockSize);
+    records.resize(static_cast<std::size_t>(last - first));
     vtkSMPTools::For(first, last, [&](vtkIdType begin, vtkIdType end) {
-      dti::FiberBuffer& buffer = buffers.Local();
-      for (vtkIdType s = begin; s < end; ++s)
+      try // an exception must not leave a worker thread: it would terminate ParaView
       {
-        Record& r = records[static_cast<std::size_t>(s - first)];
-        r.result = tracker.Track(seeds.At(s), buffer);
-        r.buffer = &buffer;
+        dti::FiberBuffer& buffer = buffers.Local();
+        for (vtkIdType s = begin; s < end && !outOfMemory; ++s)
+        {
+          dtivtk::FiberRecord& r = records[static_cast<std::size_t>(s - first)];
+          r.result = tracker.Track(seeds.At(s), buffer);
+          r.buffer = &buffer;
+        }
+      }
+      catch (const std::bad_alloc&)
+      {
+        outOfMemory = true;
       }
     });
-    for (vtkIdType s = first; s < last; ++s)
-      out.Append(s, records[static_cast<std::size_t>(s - first)]);
+    if (outOfMemory)
+      why = "out of memory in the tracking threads after " + std::to_string(first) + " seeds";
+    if (outOfMemory || !fibers.AppendBlock(first, records, why))
+    {
+      vtkErrorMacro("Cannot track fibers: " << why << " of " << seedCount
+                                            << ". The output is left empty.");
+      return false;
+    }
     for (dti::FiberBuffer& buffer : buffers)
       buffer.Clear();
     this->UpdateProgress(static_cast<double>(last) / seedCount);
   }
-  if (aborted)
-  {
-    return 1; // aborted: empty output
-  }
-  const double trackingTime =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - trackingStart).count();
-
-  // --- VTK output. ---
-  const vtkIdType points = static_cast<vtkIdType>(out.arc.size());
-  const vtkIdType fibers = static_cast<vtkIdType>(out.seedIds.size());
-  vtkNew<vtkPoints> pts;
-  pts->SetData(DoubleArray("Points", 3, out.points));
-  output->SetPoints(pts);
-  vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetNumberOfTuples(fibers + 1);
-  std::copy(out.offsets.begin(), out.offsets.end(), offsets->GetPointer(0));
-  connectivity->SetNumberOfTuples(points);
-  for (vtkIdType i = 0; i < points; ++i)
-    connectivity->SetValue(i, i);
-  vtkNew<vtkCellArray> lines;
-  lines->SetData(offsets, connectivity);
-  output->SetLines(lines);
-
-  vtkPointData* pd = output->GetPointData();
-  if (this->ComputeTensors)
-  {
-    auto t9 = vtkSmartPointer<vtkDoubleArray>::New();
-    t9->SetName(dtivtk::kTensors);
-    t9->SetNumberOfComponents(9);
-    t9->SetNumberOfTuples(points);
-    double* d = t9->GetPointer(0);
-    for (vtkIdType i = 0; i < points; ++i)
-    {
-      const double* t = &out.tensors[6 * i];
-      const double row[9] = { t[0], t[3], t[5], t[3], t[1], t[4], t[5], t[4], t[2] };
-      std::copy(row, row + 9, d + 9 * i);
-    }
-    pd->SetTensors(t9);
-  }
-  if (this->ComputeArcLength)
-    pd->AddArray(DoubleArray(dtivtk::kArcLength, 1, out.arc));
-  if (this->ComputeFA)
-  {
-    pd->AddArray(DoubleArray(dtivtk::kFA, 1, out.fa));
-    pd->SetActiveScalars(dtivtk::kFA);
-  }
-  if (eigenOutputs)
-  {
-    // Full eigen-analysis of each point's tensor, frames made sign-continuous along each fiber.
-    auto make = [&](bool on, const char* name, int components) -> double* {
-      if (!on)
-        return nullptr;
-      vtkNew<vtkDoubleArray> a;
-      a->SetName(name);
-      a->SetNumberOfComponents(components);
-      a->SetNumberOfTuples(points);
-      pd->AddArray(a);
-      return a->GetPointer(0);
-    };
-    double* values = make(this->ComputeEigenvalues, dtivtk::kEigenvalues, 3);
-    double* e[3] = { make(this->ComputeE1, dtivtk::kE1, 3), make(this->ComputeE2, dtivtk::kE2, 3),
-      make(this->ComputeE3, dtivtk::kE3, 3) };
-    double* cl = make(this->ComputeCl, dtivtk::kCl, 1);
-    double* cp = make(this->ComputeCp, dtivtk::kCp, 1);
-    double* cs = make(this->ComputeCs, dtivtk::kCs, 1);
-    double* normalized = make(this->ComputeNormalizedEigenvalues, dtivtk::kNormalizedEigenvalues, 3);
-    vtkSMPTools::For(0, fibers, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType f = begin; f < end; ++f)
-      {
-        Eigen::Matrix3d previous = Eigen::Matrix3d::Identity();
-        for (vtkIdType i = out.offsets[f]; i < out.offsets[f + 1]; ++i)
-        {
-          const dti::EigenSystem es = dti::ComputeEigenSystem(TensorOf(&out.tensors[6 * i]));
-          Eigen::Matrix3d frame = es.vectors;
-          if (i > out.offsets[f])
-            dti::AlignFrame(frame, previous);
-          previous = frame;
-          const dti::Measures m = dti::ComputeMeasures(es.values);
-          for (int c = 0; c < 3; ++c)
-          {
-            if (values)
-              values[3 * i + c] = es.values[c];
-            for (int v = 0; v < 3; ++v)
-              if (e[v])
-                e[v][3 * i + c] = frame(c, v);
-            if (normalized)
-              normalized[3 * i + c] = m.normalized[c];
-          }
-          if (cl)
-            cl[i] = m.cl;
-          if (cp)
-            cp[i] = m.cp;
-          if (cs)
-            cs[i] = m.cs;
-        }
-      }
-    });
-  }
-
-  vtkCellData* cd = output->GetCellData();
-  vtkNew<vtkIdTypeArray> fiberId, seedId;
-  fiberId->SetName(dtivtk::kFiberId);
-  seedId->SetName(dtivtk::kSeedId);
-  fiberId->SetNumberOfTuples(fibers);
-  seedId->SetNumberOfTuples(fibers);
-  for (vtkIdType f = 0; f < fibers; ++f)
-  {
-    fiberId->SetValue(f, f);
-    seedId->SetValue(f, out.seedIds[f]);
-  }
-  cd->AddArray(fiberId);
-  cd->AddArray(seedId);
-  cd->AddArray(DoubleArray(dtivtk::kLength, 1, out.length));
-  vtkNew<vtkUnsignedCharArray> reasons;
-  reasons->SetName(dtivtk::kTerminationReason);
-  reasons->SetNumberOfComponents(2);
-  reasons->SetComponentName(0, "Start");
-  reasons->SetComponentName(1, "End");
-  reasons->SetNumberOfTuples(fibers);
-  std::copy(out.reasons.begin(), out.reasons.end(), reasons->GetPointer(0));
-  cd->AddArray(reasons);
-
-  vtkFieldData* fd = output->GetFieldData();
-  auto scalar = [fd](const char* name, double value) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(value);
-    fd->AddArray(a);
-  };
-  scalar("TrackingTime", trackingTime);
-  scalar("TotalTime",
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  scalar("NumberOfSeeds", static_cast<double>(seedCount));
-  scalar("NumberOfSteps", static_cast<double>(out.steps));
-  scalar("ShortFibers", static_cast<double>(out.shortFibers));
-  vtkNew<vtkStringArray> names;
-  names->SetName("TerminationReasonNames");
-  vtkNew<vtkDoubleArray> rejected;
-  rejected->SetName("RejectedSeeds");
-  rejected->SetNumberOfComponents(dti::kTerminationCount);
-  rejected->SetNumberOfTuples(1);
-  for (int r = 0; r < dti::kTerminationCount; ++r)
-  {
-    names->InsertNextValue(dti::TerminationName(static_cast<dti::Termination>(r)));
-    rejected->SetComponent(0, r, static_cast<double>(out.rejected[r]));
-    rejected->SetComponentName(r, dti::TerminationName(static_cast<dti::Termination>(r)));
-  }
-  fd->AddArray(names);
-  fd->AddArray(rejected);
-  if (p.integrator == dti::Integrator::RungeKutta45)
-  {
-    vtkNew<vtkDoubleArray> error;
-    error->SetName("AdaptiveErrorEstimate");
-    error->SetNumberOfComponents(2);
-    error->SetComponentName(0, "Mean");
-    error->SetComponentName(1, "Maximum");
-    error->InsertNextTuple2(
-      out.adaptiveSteps > 0 ? out.errorSum / out.adaptiveSteps : 0.0, out.errorMax);
-    fd->AddArray(error);
-    scalar("RetriedSteps", static_cast<double>(out.retried));
-  }
-  return 1;
+  return true;
 }
 
-void vtkDTIFiberTracking::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "MaskArray: " << (this->MaskArray ? this->MaskArray : "(none)") << "\n";
-  os << indent << "SeedingMode: " << this->SeedingMode << " axis " << this->SeedSliceAxis
-     << " index " << this->SeedSliceIndex << " per voxel " << this->SeedsPerVoxel
-     << " random seed " << this->RandomSeed << "\n";
-  os << indent << "IntegrationMethod: " << this->IntegrationMethod << " step " << this->StepSize
-     << " (" << (this->StepUnit == VOXELS ? "voxels" : "mm") << ") min " << this->MinimumStepSize
-     << " max " << this->MaximumStepSize << " tolerance " << this->Tolerance << "\n";
-  os << indent << "Stopping: measure " << this->StoppingMeasure << " threshold "
-     << this->StoppingThreshold << " angle " << this->MaximumAngle << " length "
-     << this->MinimumLength << "-" << this->MaximumLength << " steps "
-     << this->MaximumNumberOfSteps << " direction " << this->TrackingDirection << "\n";
-}

@@ -18,9 +18,13 @@
  *
  * Output: vtkPolyData, one polyline per kept fiber, ordered by seed, each running from its
  * backward end through the seed to its forward end; byte-identical for any number of threads.
- * Point arrays (each only if switched on): Tensors (9 components, interpolated), ArcLength (mm
- * from the fiber's first point), FA, Eigenvalues, E1, E2, E3 (sign-continuous along the fiber,
- * right-handed), Cl, Cp, Cs, NormalizedEigenvalues. Cell arrays: FiberId, SeedId, Length (mm),
+ * Lean by default (vtkDTIFiberOutput.h): single-precision points and arrays (OutputPrecision
+ * Double keeps the tracker's doubles), 32-bit connectivity, only FA; 20 bytes a point.
+ * Point arrays (each only if switched on): Tensors (6 components XX YY ZZ XY YZ XZ,
+ * interpolated; also made whenever a downstream filter sets REQUEST_TENSORS, as DTI Spiral
+ * Curl does), ArcLength (mm from the fiber's first point), FA (on by default), Eigenvalues,
+ * E1, E2, E3 (sign-continuous along the fiber, right-handed), Cl, Cp, Cs,
+ * NormalizedEigenvalues. Cell arrays: FiberId, SeedId, Length (mm),
  * TerminationReason (2 components: the first and the last end; values of dti::Termination,
  * names in the field array TerminationReasonNames). Field data: TrackingTime (s), NumberOfSeeds,
  * RejectedSeeds (by reason), NumberOfSteps, and for the adaptive method
@@ -32,6 +36,22 @@
 #include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkPolyDataAlgorithm.h>
+
+#include <chrono> // for the statistics' start time
+
+class vtkImageData;
+class vtkInformationIntegerKey;
+class vtkInformationIntegerRequestKey;
+namespace dti
+{
+class TensorGrid;
+struct TrackingParameters;
+}
+namespace dtivtk
+{
+class FiberOutput;
+struct FiberSeeds;
+}
 
 class DTIFIBERSFILTERS_EXPORT vtkDTIFiberTracking : public vtkPolyDataAlgorithm
 {
@@ -45,6 +65,20 @@ public:
 
   /// The seed points (port 1, optional). Without it, the built-in seeding applies.
   void SetSourceConnection(vtkAlgorithmOutput* output);
+
+  /// Set to 1 on this filter's output information by a downstream filter's
+  /// RequestUpdateExtent (DTI Spiral Curl does) to get the interpolated Tensors whatever
+  /// ComputeTensors says: the lean default output stays lean until a consumer needs more. A
+  /// changed request re-executes the filter (vtkInformationIntegerRequestKey).
+  static vtkInformationIntegerRequestKey* REQUEST_TENSORS();
+  /// Where the output's information records what the last execution was asked for.
+  static vtkInformationIntegerKey* DATA_TENSORS();
+
+  enum OutputPrecisions
+  {
+    SINGLE_PRECISION = 0, ///< float points and arrays (default: display, curls)
+    DOUBLE_PRECISION = 1  ///< the tracker's doubles, unrounded
+  };
 
   enum SeedingModes
   {
@@ -127,6 +161,11 @@ public:
   vtkGetMacro(NegativeEigenvalueTolerance, double);
   ///@}
 
+  ///@{ Precision of the points and point arrays (OutputPrecisions), default single.
+  vtkSetMacro(OutputPrecision, int);
+  vtkGetMacro(OutputPrecision, int);
+  ///@}
+
   ///@{ Output point arrays (an array that is off is not computed).
   vtkSetMacro(ComputeTensors, bool);
   vtkGetMacro(ComputeTensors, bool);
@@ -157,13 +196,29 @@ protected:
   ~vtkDTIFiberTracking() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
   vtkDTIFiberTracking(const vtkDTIFiberTracking&) = delete;
   void operator=(const vtkDTIFiberTracking&) = delete;
 
+  // The stages of RequestData, in order; each reports its own errors and returns false on one.
   bool CheckParameters();
+  bool BuildGrid(vtkImageData* image, vtkInformationVector** inputVector, dti::TensorGrid& grid);
+  bool ApplyMask(vtkImageData* image, dti::TensorGrid& grid);
+  bool MakeSeeds(vtkImageData* image, vtkDataSet* source, const dti::TensorGrid& grid,
+    dtivtk::FiberSeeds& seeds);
+  dti::TrackingParameters Parameters(const dti::TensorGrid& grid, bool tensorsRequested) const;
+  bool CheckReach(const dti::TensorGrid& grid, const dti::TrackingParameters& p);
+  bool Track(const dti::TensorGrid& grid, const dti::TrackingParameters& p,
+    const dtivtk::FiberSeeds& seeds, dtivtk::FiberOutput& fibers);
+  void WriteEigenOutputs(const dtivtk::FiberOutput& fibers, vtkPolyData* output);
+  void WriteStatistics(const dtivtk::FiberOutput& fibers, vtkIdType seedCount,
+    const dti::TrackingParameters& p, double trackingTime,
+    std::chrono::steady_clock::time_point start, vtkPolyData* output);
+  void ReportEmpty(const dtivtk::FiberOutput& fibers, vtkIdType seedCount, vtkPolyData* output);
+  bool EigenOutputs() const;
 
   char* MaskArray = nullptr;
   int SeedingMode = SEED_VOLUME;
@@ -185,8 +240,9 @@ private:
   int MaximumNumberOfSteps = 10000;
   int TrackingDirection = BOTH;
   double NegativeEigenvalueTolerance = 0.01;
-  bool ComputeTensors = true;
-  bool ComputeArcLength = true;
+  int OutputPrecision = SINGLE_PRECISION;
+  bool ComputeTensors = false;
+  bool ComputeArcLength = false;
   bool ComputeFA = true;
   bool ComputeEigenvalues = false;
   bool ComputeE1 = false;

@@ -58,6 +58,117 @@ vtkDTITensorMeasures::vtkDTITensorMeasures()
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::TENSORS);
 }
 
+vtkDataArray* vtkDTITensorMeasures::SelectTensors(
+  vtkInformationVector** inputVector, vtkDataSet* input, int& association)
+{
+  association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* tensors = this->GetInputArrayToProcess(0, inputVector, association);
+  vtkInformation* selection = this->GetInputArrayInformation(0);
+  const char* selectedName = selection->Get(vtkDataObject::FIELD_NAME());
+  const bool named = selectedName && *selectedName;
+  const bool fieldSelection = selection->Has(vtkDataObject::FIELD_ASSOCIATION()) &&
+    selection->Get(vtkDataObject::FIELD_ASSOCIATION()) == vtkDataObject::FIELD_ASSOCIATION_NONE;
+  if (fieldSelection)
+  {
+    // A field array is never a tensor field (an older state, or a default picked from another
+    // source's output): the active tensors are meant.
+    vtkWarningMacro(<< "'" << (named ? selectedName : "") << "' is a field array, expected a "
+                    << "point or cell array of 6 or 9 components: using the input's active "
+                    << "tensors instead.");
+    tensors = nullptr;
+  }
+  if (!tensors && (!named || fieldSelection))
+  {
+    // No array chosen (e.g. a pvpython proxy made before its input ran): the active tensors,
+    // of the points, else of the cells.
+    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+    tensors = input->GetPointData()->GetTensors();
+    if (!tensors && input->GetCellData()->GetTensors())
+    {
+      association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
+      tensors = input->GetCellData()->GetTensors();
+    }
+  }
+  return tensors;
+}
+
+namespace
+{
+// Measures of tuples [begin, end): pure functions of the input, so threads do not matter.
+struct MeasureWork
+{
+  vtkDataArray* Tensors;
+  dti::ComponentOrder Order;
+  dti::EigenSolver Solver;
+  Outputs Out;
+  vtkSMPThreadLocal<Counts>& TroubleCounts;
+
+  void operator()(vtkIdType begin, vtkIdType end) const
+  {
+    Counts& c = this->TroubleCounts.Local();
+    const Outputs& out = this->Out;
+    for (vtkIdType i = begin; i < end; ++i)
+    {
+      const dti::EigenSystem es =
+        dti::ComputeEigenSystem(dtivtk::ReadTensor(this->Tensors, i, this->Order), this->Solver);
+      const dti::Measures m = dti::ComputeMeasures(es.values);
+      unsigned char status = dtivtk::StatusOk;
+      if (!es.Valid())
+      {
+        status = dtivtk::StatusNonFinite;
+        ++c[0];
+      }
+      else if (es.status == dti::EigenStatus::Zero)
+      {
+        status = dtivtk::StatusZero;
+        ++c[2];
+      }
+      else if (m.nonPositive) // negative beyond rounding (dti::IsNegativeEigenvalue)
+      {
+        status = dtivtk::StatusNonPositive;
+        ++c[1];
+      }
+      if (out.eigenvalues)
+        Store3(out.eigenvalues, i, es.values);
+      for (int v = 0; v < 3; ++v)
+      {
+        if (out.e[v])
+        {
+          // A non-finite tensor has no frame: write zero vectors rather than the identity.
+          Store3(out.e[v], i, es.Valid() ? dti::Vector3(es.vectors.col(v)) : dti::Vector3::Zero());
+        }
+      }
+      if (out.fa)
+        out.fa[i] = m.fa;
+      if (out.ra)
+        out.ra[i] = m.ra;
+      if (out.cl)
+        out.cl[i] = m.cl;
+      if (out.cp)
+        out.cp[i] = m.cp;
+      if (out.cs)
+        out.cs[i] = m.cs;
+      if (out.normalized)
+        Store3(out.normalized, i, m.normalized);
+      if (out.md)
+        out.md[i] = es.Valid() ? m.md : 0.0;
+      if (out.color)
+      {
+        const dti::Vector3 e1 = es.vectors.col(0);
+        for (int k = 0; k < 3; ++k)
+        {
+          const double value = es.Valid() ? 255.0 * m.fa * std::abs(e1[k]) : 0.0;
+          out.color[3 * i + k] =
+            static_cast<unsigned char>(std::lround(std::min(255.0, std::max(0.0, value))));
+        }
+      }
+      if (out.status)
+        out.status[i] = status;
+    }
+  }
+};
+} // namespace
+
 int vtkDTITensorMeasures::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -71,15 +182,7 @@ int vtkDTITensorMeasures::RequestData(
   output->ShallowCopy(input);
 
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* tensors = this->GetInputArrayToProcess(0, inputVector, association);
-  vtkInformation* selection = this->GetInputArrayInformation(0);
-  const char* selectedName = selection->Get(vtkDataObject::FIELD_NAME());
-  if (!tensors && (!selectedName || !*selectedName))
-  {
-    // No array chosen (e.g. a pvpython proxy made before its input ran): the active tensors.
-    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-    tensors = input->GetPointData()->GetTensors();
-  }
+  vtkDataArray* tensors = this->SelectTensors(inputVector, input, association);
   std::string why;
   if (!dtivtk::CheckTensorArray(tensors, why))
   {
@@ -138,69 +241,9 @@ int vtkDTITensorMeasures::RequestData(
   out.color = addBytes(this->ComputeDirectionColor, dtivtk::kDirectionColor, 3);
   out.status = addBytes(this->ComputeTensorStatus, dtivtk::kTensorStatus, 1);
 
-  const dti::ComponentOrder order = dtivtk::TensorOrder(tensors);
-  const dti::EigenSolver solver = dti::DefaultEigenSolver();
   vtkSMPThreadLocal<Counts> counts(Counts{ { 0, 0, 0 } });
-  auto work = [&](vtkIdType begin, vtkIdType end) {
-    Counts& c = counts.Local();
-    for (vtkIdType i = begin; i < end; ++i)
-    {
-      const dti::EigenSystem es = dti::ComputeEigenSystem(dtivtk::ReadTensor(tensors, i, order), solver);
-      const dti::Measures m = dti::ComputeMeasures(es.values);
-      unsigned char status = dtivtk::StatusOk;
-      if (!es.Valid())
-      {
-        status = dtivtk::StatusNonFinite;
-        ++c[0];
-      }
-      else if (es.status == dti::EigenStatus::Zero)
-      {
-        status = dtivtk::StatusZero;
-        ++c[2];
-      }
-      else if (m.nonPositive)
-      {
-        status = dtivtk::StatusNonPositive;
-        ++c[1];
-      }
-      if (out.eigenvalues)
-        Store3(out.eigenvalues, i, es.values);
-      for (int v = 0; v < 3; ++v)
-      {
-        if (out.e[v])
-        {
-          // A non-finite tensor has no frame: write zero vectors rather than the identity.
-          Store3(out.e[v], i, es.Valid() ? dti::Vector3(es.vectors.col(v)) : dti::Vector3::Zero());
-        }
-      }
-      if (out.fa)
-        out.fa[i] = m.fa;
-      if (out.ra)
-        out.ra[i] = m.ra;
-      if (out.cl)
-        out.cl[i] = m.cl;
-      if (out.cp)
-        out.cp[i] = m.cp;
-      if (out.cs)
-        out.cs[i] = m.cs;
-      if (out.normalized)
-        Store3(out.normalized, i, m.normalized);
-      if (out.md)
-        out.md[i] = es.Valid() ? m.md : 0.0;
-      if (out.color)
-      {
-        const dti::Vector3 e1 = es.vectors.col(0);
-        for (int k = 0; k < 3; ++k)
-        {
-          const double value = es.Valid() ? 255.0 * m.fa * std::abs(e1[k]) : 0.0;
-          out.color[3 * i + k] =
-            static_cast<unsigned char>(std::lround(std::min(255.0, std::max(0.0, value))));
-        }
-      }
-      if (out.status)
-        out.status[i] = status;
-    }
-  };
+  const MeasureWork work{ tensors, dtivtk::TensorOrder(tensors), dti::DefaultEigenSolver(), out,
+    counts };
 
   // Blocks run one after the other, each in parallel: progress and abort between blocks.
   // Every tuple is a pure function of its input, so the output is independent of threads.
@@ -226,8 +269,8 @@ int vtkDTITensorMeasures::RequestData(
   if (total[1] > 0)
   {
     vtkWarningMacro(<< total[1] << " of " << n << " tensors in '" << tensors->GetName()
-                    << "' have negative eigenvalues: the measures use them clamped at 0 "
-                    << "(TensorStatus = 1 marks them).");
+                    << "' have negative eigenvalues (beyond rounding): the measures use them "
+                    << "clamped at 0 (TensorStatus = 1 marks them).");
   }
   return 1;
 }

@@ -20,6 +20,9 @@
 
 #include <vtkDataSetAlgorithm.h>
 
+class vtkDataArray;
+class vtkDataSet;
+
 class DTIFIBERSFILTERS_EXPORT vtkDTITensorMeasures : public vtkDataSetAlgorithm
 {
 public:
@@ -101,6 +104,8 @@ public:
 
   ///@{
   /// "TensorStatus": 0 ok, 1 negative eigenvalue (clamped), 2 zero, 3 NaN/Inf. Default off.
+  /// An eigenvalue within dti::EigenvalueZeroTolerance of 0 (rounding: a few ulps of the
+  /// largest |eigenvalue|) is 0, not negative (Filters/Core/DTIMeasures.h).
   vtkSetMacro(ComputeTensorStatus, bool);
   vtkGetMacro(ComputeTensorStatus, bool);
   vtkBooleanMacro(ComputeTensorStatus, bool);
@@ -111,6 +116,12 @@ protected:
   ~vtkDTITensorMeasures() override = default;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /// The tensors to process: the selected point or cell array; the input's active tensors
+  /// (points, else cells) when nothing is selected or the selection is a field array (which
+  /// can never hold a tensor field; a warning says so). `association` tells which.
+  vtkDataArray* SelectTensors(vtkInformationVector** inputVector, vtkDataSet* input,
+    int& association);
 
 private:
   vtkDTITensorMeasures(const vtkDTITensorMeasures&) = delete;

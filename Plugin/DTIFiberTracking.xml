@@ -24,6 +24,9 @@
           <DataType value="vtkImageData" />
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="point" />
+        <!-- Tensors are offered (and defaulted) from point arrays of 6 or 9 components only:
+             never a scalar array of another source that was active when this one was made. -->
+        <InputArrayDomain name="tensor_array" attribute_type="point" number_of_components="6,9" />
         <Documentation>
           An image (vtkImageData) with a tensor point array, in world coordinates; its origin,
           spacing and direction matrix are honoured.
@@ -49,7 +52,7 @@
       </InputProperty>
       <StringVectorProperty name="Tensors" command="SetInputArrayToProcess"
         number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
-        <ArrayListDomain name="array_list" attribute_type="Tensors" input_domain_name="input_array">
+        <ArrayListDomain name="array_list" attribute_type="Tensors" input_domain_name="tensor_array">
           <RequiredProperties>
             <Property name="Input" function="Input" />
           </RequiredProperties>
@@ -257,18 +260,38 @@
         panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="1" />
         <Documentation>
-          A voxel whose smallest eigenvalue is below -this x the largest |eigenvalue| (or with
-          NaN/Inf) is invalid: fibers stop (InvalidTensor) before the cells around it.
+          A point whose interpolated tensor has its smallest eigenvalue below -this x the
+          largest |eigenvalue| is invalid: the fiber stops there (InvalidTensor). The test is
+          on the interpolated tensor, so a voxel's noise is weighed with its neighbours'. NaN or
+          Inf voxels stop fibers wherever they carry interpolation weight.
         </Documentation>
       </DoubleVectorProperty>
 
+      <IntVectorProperty name="OutputPrecision" label="Output Precision"
+        command="SetOutputPrecision" number_of_elements="1" default_values="0"
+        panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Single" />
+          <Entry value="1" text="Double" />
+        </EnumerationDomain>
+        <Documentation>
+          Precision of the points and point arrays. Single (default): float, rounded once from
+          the tracker's doubles (1e-7 relative: 1e-5 mm at 100 mm), half the memory, plenty
+          for display and curls. Double: the tracker's values unrounded (comparisons to the
+          bit, coordinates far from the origin).
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="ComputeTensors" command="SetComputeTensors"
-        number_of_elements="1" default_values="1">
+        number_of_elements="1" default_values="0">
         <BooleanDomain name="bool" />
-        <Documentation>"Tensors": the interpolated tensor at each point (9 components).</Documentation>
+        <Documentation>
+          "Tensors": the interpolated tensor at each point (6 components XX, YY, ZZ, XY, YZ,
+          XZ). Off by default: DTI Spiral Curl asks for them through the pipeline when it is
+          applied to the fibers, so they are made only when something uses them.
+        </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeArcLength" command="SetComputeArcLength"
-        number_of_elements="1" default_values="1">
+        number_of_elements="1" default_values="0">
         <BooleanDomain name="bool" />
         <Documentation>"ArcLength": mm from the fiber's first point.</Documentation>
       </IntVectorProperty>
@@ -345,6 +368,7 @@
         <Property name="NegativeEigenvalueTolerance" />
       </PropertyGroup>
       <PropertyGroup label="Output">
+        <Property name="OutputPrecision" />
         <Property name="ComputeTensors" />
         <Property name="ComputeArcLength" />
         <Property name="ComputeFA" />
@@ -361,6 +385,8 @@
         <ShowInMenu category="DTI" icon=":/DTIFibers/Icons/DTIFiberTracking.svg" />
         <!-- Keep the tensor volume (e.g. a colour-coded slice) visible under the fibers. -->
         <Visibility replace_input="0" />
+        <!-- Fibers come up lit and shadowed (the paper's rendering), not as Surface. -->
+        <Representation view="RenderView" type="Illuminated Shadowed Lines" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -33,14 +33,17 @@
       </InputProperty>
       <StringVectorProperty name="Tensors" label="Tensors" command="SetInputArrayToProcess"
         number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
-        <ArrayListDomain name="array_list" attribute_type="Tensors" input_domain_name="input_array">
+        <ArrayListDomain name="array_list" attribute_type="Tensors" input_domain_name="input_array"
+          none_string="(active tensors)">
           <RequiredProperties>
             <Property name="Input" function="Input" />
           </RequiredProperties>
         </ArrayListDomain>
         <Documentation>
           The tensor point array (9 components row-major, or 6 as XX, YY, ZZ, XY, YZ, XZ).
-          Defaults to the active tensors.
+          Defaults to the active tensors; "(active tensors)" takes whatever the input's active
+          tensors are when the filter runs (DTI Fiber Tracking makes its Tensors when this
+          filter is applied to its fibers, so they need not exist when the filter is created).
         </Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="Amplitude" command="SetAmplitude"
@@ -150,6 +153,8 @@
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="DTI" icon=":/DTIFibers/Icons/DTISpiralCurl.svg" />
+        <!-- Curls come up lit and shadowed (the paper's rendering), not as Surface. -->
+        <Representation view="RenderView" type="Illuminated Shadowed Lines" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

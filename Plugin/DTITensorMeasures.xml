@@ -20,8 +20,9 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkDataSet" />
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" attribute_type="any" />
-        <Documentation>Any dataset with a tensor point or cell array.</Documentation>
+        <InputArrayDomain name="input_array" attribute_type="any-except-field"
+          number_of_components="6,9" />
+        <Documentation>Any dataset with a tensor point or cell array (6 or 9 components).</Documentation>
       </InputProperty>
       <StringVectorProperty name="Tensors" label="Tensors" command="SetInputArrayToProcess"
         number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
@@ -31,7 +32,9 @@
           </RequiredProperties>
         </ArrayListDomain>
         <Documentation>
-          The tensor array (9 or 6 components). Defaults to the active tensors.
+          The tensor array: a point or cell array of 9 or 6 components (field arrays are not
+          offered). Defaults to the active tensors; a selection that names a field array (an
+          older state) falls back to them with a warning.
         </Documentation>
       </StringVectorProperty>
       <IntVectorProperty name="ComputeEigenvalues" command="SetComputeEigenvalues"

@@ -54,7 +54,8 @@ Measures ComputeMeasures(const Vector3& sortedEigenvalues)
     // Eigenvalues near DBL_MAX: the mean of finite values is finite, round-off aside.
     r.md = std::min(std::max(l1 / 3.0 + l2 / 3.0 + l3 / 3.0, -DBL_MAX), DBL_MAX);
   }
-  r.nonPositive = l3 < 0.0;
+  // Negative beyond rounding only: l3 = -1e-20 next to l1 = 1e-3 is a zero (DTIMeasures.h).
+  r.nonPositive = IsNegativeEigenvalue(l3, Vector3(l1, l2, l3));
 
   const double c1 = std::max(l1, 0.0);
   if (c1 == 0.0)

@@ -12,9 +12,16 @@
 // Defined results for every input (tested in Testing/Cxx/TestMeasures.cxx):
 // - Negative eigenvalues are not physical diffusivities. The measures are computed from the
 //   eigenvalues clamped at zero, max(l_i, 0), i.e. from the nearest positive semi-definite
-//   tensor in the Frobenius norm; nonPositive reports that clamping happened. So FA, RA, cl, cp,
-//   cs, ln_i all stay in [0, 1] and cl + cp + cs = ln_1 + ln_2 + ln_3 = 1 for every input.
+//   tensor in the Frobenius norm; nonPositive reports a clamping beyond rounding. So FA, RA,
+//   cl, cp, cs, ln_i all stay in [0, 1] and cl + cp + cs = ln_1 + ln_2 + ln_3 = 1 for every
+//   input.
 //   MD is the signed mean of the unclamped eigenvalues (it is the trace / 3 of the data).
+// - Rounding is not negativity: an eigenvalue that is exactly 0 in exact arithmetic (planar or
+//   linear phantoms, rank-deficient fits) comes out of the eigen-solver as +-1e-20 or so. An
+//   eigenvalue counts as negative (nonPositive) only below -EigenvalueZeroTolerance(l), i.e.
+//   more than kEigenvalueZeroUlps ulps of the largest |l_i| below 0 (the solvers' error bound,
+//   measured in Testing/Cxx/TestEigenSystem.cxx, is 8 eps max|l_i|). IsNegativeEigenvalue() is
+//   the one rule, for the measures' TensorStatus and for the tracker alike.
 // - Zero (or all eigenvalues <= 0): the isotropic limit, FA = RA = cl = cp = 0, cs = 1,
 //   ln_i = 1/3.
 // - Scale invariant: the eigenvalues are divided by the largest before any product, so the
@@ -26,8 +33,31 @@
 
 #include "DTITensor.h"
 
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
 namespace dti
 {
+/// Eigenvalues within this many ulps (DBL_EPSILON units) of the largest |eigenvalue| around 0
+/// are rounding, not a sign: they count as 0 (see the file comment).
+constexpr double kEigenvalueZeroUlps = 8.0;
+
+/// The magnitude below which an eigenvalue of a tensor with eigenvalues `l` counts as 0:
+/// kEigenvalueZeroUlps * DBL_EPSILON * max|l_i| (0 for the zero tensor; never overflows).
+inline double EigenvalueZeroTolerance(const Vector3& l)
+{
+  const double largest = std::max({ std::abs(l[0]), std::abs(l[1]), std::abs(l[2]) });
+  return kEigenvalueZeroUlps * DBL_EPSILON * largest;
+}
+
+/// True when `lambda`, one of the eigenvalues `l` of a tensor, is negative beyond rounding
+/// (lambda < -EigenvalueZeroTolerance(l)). False for NaN.
+inline bool IsNegativeEigenvalue(double lambda, const Vector3& l)
+{
+  return lambda < -EigenvalueZeroTolerance(l);
+}
+
 struct Measures
 {
   double cl = 0.0;
@@ -40,7 +70,7 @@ struct Measures
   double mu2 = 0.0; ///< of the clamped eigenvalues
   double j4 = 0.0;  ///< of the clamped eigenvalues
   Vector3 normalized = Vector3::Constant(1.0 / 3.0); ///< ln_1, ln_2, ln_3
-  bool nonPositive = false; ///< some eigenvalue was < 0 and was clamped
+  bool nonPositive = false; ///< some eigenvalue is negative beyond rounding (IsNegativeEigenvalue)
   bool valid = true;        ///< false for non-finite eigenvalues
 };
 

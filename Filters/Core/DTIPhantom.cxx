@@ -1,6 +1,8 @@
 // DTIPhantom.cxx: analytic tensor fields (see DTIPhantom.h; formulas in docs/phantom.md).
 #include "DTIPhantom.h"
 
+#include "DTIRandom.h"
+
 #include "DTIMeasures.h"
 
 #include <Eigen/Geometry> // cross()
@@ -480,13 +482,7 @@ BrainSample BrainAt(const Parameters& p, const Geometry& g, const Vector3& x)
 // sqrt) and exact scalings are used, and contraction into fused multiply-adds is disabled, so
 // that the values are identical on every platform with IEEE doubles.
 
-std::uint64_t SplitMix64(std::uint64_t z)
-{
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+using dti::SplitMix64; // DTIRandom.h
 } // namespace
 
 // No contraction of a * b + c into a fused multiply-add in the noise functions below (GCC

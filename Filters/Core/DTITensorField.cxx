@@ -1,15 +1,24 @@
 // DTITensorField.cxx: geometry, storage and validity of TensorGrid (see DTITensorField.h).
 #include "DTITensorField.h"
 
-#include "DTIPrincipalDirection.h"
-
 #include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace dti
 {
+namespace
+{
+std::string Text(double x) // %g: 1e-120, not -0.000000
+{
+  std::ostringstream text;
+  text << x;
+  return text.str();
+}
+} // namespace
+
 bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<double, 3>& origin,
   const std::array<double, 3>& spacing, const std::array<double, 9>& direction, std::string& why)
 {
@@ -21,10 +30,11 @@ bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<do
         ": expected at least 1 voxel along every axis";
       return false;
     }
-    if (!std::isfinite(spacing[a]) || spacing[a] == 0.0)
+    // Beyond 1e+-100 the products of three spacings (the determinant, the inverse) overflow.
+    if (!(std::abs(spacing[a]) >= 1e-100 && std::abs(spacing[a]) <= 1e100))
     {
-      why = "spacing " + std::to_string(a) + " is " + std::to_string(spacing[a]) +
-        ": expected a finite, non-zero voxel size";
+      why = "spacing " + std::to_string(a) + " is " + Text(spacing[a]) +
+        ": expected a finite, non-zero voxel size between 1e-100 and 1e100 (mm)";
       return false;
     }
     if (!std::isfinite(origin[a]))
@@ -43,14 +53,15 @@ bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<do
     }
     r(i / 3, i % 3) = direction[i];
   }
-  const Eigen::Matrix3d m = r * Eigen::Vector3d(spacing[0], spacing[1], spacing[2]).asDiagonal();
-  // Singular (or nearly): relative to the product of the column lengths.
-  const double volume = m.col(0).norm() * m.col(1).norm() * m.col(2).norm();
-  if (!(std::abs(m.determinant()) > 1e-12 * volume))
+  // Singular (or nearly): the direction matrix alone, relative to the product of its column
+  // lengths (the spacing is checked above, so the message names the right culprit).
+  const double volume = r.col(0).norm() * r.col(1).norm() * r.col(2).norm();
+  if (!(std::abs(r.determinant()) > 1e-12 * volume))
   {
     why = "the direction matrix is singular: expected three independent axis directions";
     return false;
   }
+  const Eigen::Matrix3d m = r * Eigen::Vector3d(spacing[0], spacing[1], spacing[2]).asDiagonal();
   const std::size_t count =
     static_cast<std::size_t>(dims[0]) * static_cast<std::size_t>(dims[1]) * dims[2];
   this->Dims = dims;
@@ -90,14 +101,64 @@ void TensorGrid::SetTensor(std::size_t voxel, const Tensor& d)
   t[5] = 0.5 * (d(0, 2) + d(2, 0));
 }
 
-void TensorGrid::ClassifyVoxels(std::size_t begin, std::size_t end, double negativeTolerance)
+void TensorGrid::ClassifyVoxels(std::size_t begin, std::size_t end)
 {
-  PrincipalDirection pd;
   for (std::size_t v = begin; v < end; ++v)
   {
-    ComputePrincipalDirection(this->Tensors.data() + 6 * v, pd);
-    const double scale = std::max(std::abs(pd.l1), std::abs(pd.l3));
-    this->VoxelOk[v] = pd.finite && !(pd.l3 < -negativeTolerance * scale) ? 1 : 0;
+    const double* t = this->Tensors.data() + 6 * v;
+    bool finite = true;
+    for (int c = 0; c < 6; ++c)
+      finite = finite && std::isfinite(t[c]);
+    this->VoxelOk[v] = finite ? 1 : 0;
+  }
+}
+
+namespace
+{
+// Weight of corner c (bit a set: the upper voxel along axis a) at fractions f.
+double CornerWeight(int c, const double f[3])
+{
+  double w = 1.0;
+  for (int a = 0; a < 3; ++a)
+    w *= (c >> a) & 1 ? f[a] : 1.0 - f[a];
+  return w;
+}
+} // namespace
+
+bool TensorGrid::WeightedCornersValid(const int base[3], const double f[3]) const
+{
+  for (int c = 0; c < 8; ++c)
+  {
+    const int i = base[0] + ((c & 1) && this->Stride[0] ? 1 : 0);
+    const int j = base[1] + ((c & 2) && this->Stride[1] ? 1 : 0);
+    const int k = base[2] + ((c & 4) && this->Stride[2] ? 1 : 0);
+    if (CornerWeight(c, f) > 0.0 && !this->VoxelOk[this->VoxelId(i, j, k)])
+      return false;
+  }
+  return true;
+}
+
+void TensorGrid::InterpolatePartial(const Location& at, double t[6]) const
+{
+  // The slow path of a cell with an invalid (NaN or Inf) corner of zero weight: that corner is
+  // left out (0 x NaN would be NaN). Summed in the fast path's order, so that a point whose
+  // cell could be either gives the same value up to rounding of the zero terms (exactly: they
+  // add 0).
+  const std::size_t stride[3] = { 6 * this->Stride[0], 6 * this->Stride[1], 6 * this->Stride[2] };
+  double w[8];
+  const double* corner[8];
+  for (int c = 0; c < 8; ++c)
+  {
+    w[c] = CornerWeight(c, at.f);
+    corner[c] = at.p + ((c & 1) ? stride[0] : 0) + ((c & 2) ? stride[1] : 0) +
+      ((c & 4) ? stride[2] : 0);
+  }
+  for (int c = 0; c < 6; ++c)
+  {
+    double v[8];
+    for (int k = 0; k < 8; ++k)
+      v[k] = w[k] > 0.0 ? w[k] * corner[k][c] : 0.0;
+    t[c] = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
   }
 }
 

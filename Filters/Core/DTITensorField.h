@@ -15,10 +15,14 @@
 // relative slack of 1e-9 voxel absorbs rounding, so seeds on the boundary and on voxel corners
 // are inside.
 //
-// Validity: a voxel is invalid when an entry is NaN or Inf, or when its smallest eigenvalue is
-// below -tolerance * max|eigenvalue| (non-positive-definite beyond the tolerance). A point whose
-// interpolation cell has an invalid corner samples as Invalid (the tracker stops there), so
-// NaN never enters a fiber. Zero tensors are valid (FA 0: the anisotropy test stops on them).
+// Validity: a voxel is invalid when an entry is NaN or Inf. A point samples as Invalid (the
+// tracker stops there) when an invalid voxel carries interpolation weight at it; corners of
+// zero weight are left out of the sum, so a point on a voxel face or centre gives the same
+// answer whichever of the cells sharing it floor() picks, and NaN never enters a fiber.
+// Non-positive-definite tensors are judged on the interpolated tensor, by the tracker
+// (DTITracker.h, NegativeEigenvalueTolerance): identical physics gives identical fibers, and a
+// seed moved by 1e-9 mm gives the same decision. Zero tensors are valid (FA 0: the anisotropy
+// test stops on them).
 // Mask: optional byte per voxel; a point is outside the mask when its nearest voxel is 0.
 #pragma once
 
@@ -69,9 +73,9 @@ public:
   double* TensorData() { return this->Tensors.data(); }
   void SetTensor(std::size_t voxel, const Tensor& d);
 
-  /// Classifies voxels [begin, end) (thread-safe for disjoint ranges); then call
+  /// Marks the non-finite voxels of [begin, end) (thread-safe for disjoint ranges); then call
   /// FinishValidity once. Voxels start valid, so a grid that is never classified is all valid.
-  void ClassifyVoxels(std::size_t begin, std::size_t end, double negativeTolerance);
+  void ClassifyVoxels(std::size_t begin, std::size_t end);
   /// Derives the per-cell flags from the per-voxel ones; returns the number of invalid voxels.
   std::size_t FinishValidity();
   bool VoxelValid(std::size_t voxel) const { return this->VoxelOk[voxel] != 0; }
@@ -96,7 +100,10 @@ private:
   {
     const double* p; ///< the cell's first corner
     double f[3];     ///< fractions in the cell
+    bool partial;    ///< the cell has an invalid corner, of zero weight here: leave it out
   };
+  bool WeightedCornersValid(const int base[3], const double f[3]) const;
+  void InterpolatePartial(const Location& at, double t[6]) const;
   inline SampleStatus Locate(const Vector3& x, Location& at) const;
   inline void Interpolate(const Location& at, double t[6]) const;
 
@@ -177,7 +184,8 @@ inline SampleStatus TensorGrid::Locate(const Vector3& x, Location& at) const
   const std::size_t cell = static_cast<std::size_t>(base[0]) +
     static_cast<std::size_t>(this->CellDims[0]) *
       (static_cast<std::size_t>(base[1]) + static_cast<std::size_t>(this->CellDims[1]) * base[2]);
-  if (!this->CellOk[cell])
+  at.partial = !this->CellOk[cell];
+  if (at.partial && !this->WeightedCornersValid(base, at.f))
   {
     return SampleStatus::Invalid;
   }
@@ -193,6 +201,11 @@ inline SampleStatus TensorGrid::Locate(const Vector3& x, Location& at) const
 
 inline void TensorGrid::Interpolate(const Location& at, double t[6]) const
 {
+  if (at.partial)
+  {
+    this->InterpolatePartial(at, t);
+    return;
+  }
   const double* p = at.p;
   const std::size_t si = 6 * this->Stride[0], sj = 6 * this->Stride[1], sk = 6 * this->Stride[2];
   const double fx = at.f[0], fy = at.f[1], fz = at.f[2];

@@ -420,7 +420,7 @@ int main(int argc, char** argv)
           for (int i = 0; i < dims[0]; ++i)
             grid.SetTensor(grid.VoxelId(i, j, k),
               EllipseTensor(grid.IndexToWorld(Vector3(i, j, k))));
-      grid.ClassifyVoxels(0, grid.VoxelCount(), 0.01);
+      grid.ClassifyVoxels(0, grid.VoxelCount());
       grid.FinishValidity();
       sweep(grid, spacing == 1.0 ? "ellipse-grid1mm" : "ellipse-grid0.25mm", 1, ellipseSeeds,
         fineSteps, fineTolerances);

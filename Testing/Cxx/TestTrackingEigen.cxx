@@ -145,7 +145,7 @@ TEST(TrackingGrid, TrilinearInterpolationIsExactForLinearFields)
     for (int j = 0; j < 4; ++j)
       for (int i = 0; i < 5; ++i)
         grid.SetTensor(grid.VoxelId(i, j, k), field(grid.IndexToWorld(Vector3(i, j, k))));
-  grid.ClassifyVoxels(0, grid.VoxelCount(), 0.01);
+  grid.ClassifyVoxels(0, grid.VoxelCount());
   EXPECT_EQ(grid.FinishValidity(), 0u);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);

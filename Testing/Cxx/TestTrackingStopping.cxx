@@ -62,7 +62,7 @@ dti::TensorGrid SmallGrid(std::array<int, 3> dims, F tensorOf, double spacing = 
     for (int j = 0; j < dims[1]; ++j)
       for (int i = 0; i < dims[0]; ++i)
         g.SetTensor(g.VoxelId(i, j, k), tensorOf(i, j, k));
-  g.ClassifyVoxels(0, g.VoxelCount(), 0.01);
+  g.ClassifyVoxels(0, g.VoxelCount());
   g.FinishValidity();
   return g;
 }
@@ -355,7 +355,8 @@ TEST(TrackingStopping, InvalidAndZeroTensors)
   const Tensor negative = -Prolate(Vector3::UnitX());
   Tensor indefinite = Prolate(Vector3::UnitX());
   indefinite(2, 2) = -0.2e-3;
-  for (const Tensor& bad : { nan, inf, negative, indefinite })
+  // Non-finite voxels: the fiber stops before the cells they carry weight in.
+  for (const Tensor& bad : { nan, inf })
   {
     const dti::TensorGrid g = make(bad, 14);
     for (Integrator m : kAll)
@@ -367,6 +368,26 @@ TEST(TrackingStopping, InvalidAndZeroTensors)
       ExpectFinite(b);
       EXPECT_LE(PointOf(b, b.PointCount() - 1).x(), 13.0 + 1e-9);
       EXPECT_GT(PointOf(b, b.PointCount() - 1).x(), 12.0);
+    }
+  }
+  // Non-positive-definite voxels are judged on the interpolated tensor: the fiber goes into
+  // the cell and stops where the interpolation becomes non-positive beyond the tolerance
+  // (indefinite: zz = 0.3e-3 - 0.5e-3 d < -0.01 x 1.7e-3 at d > 0.634; negative: the tensor
+  // (1 - 2 d) P passes through zero at d = 0.5, where FA is 0).
+  for (const Tensor& bad : { negative, indefinite })
+  {
+    const dti::TensorGrid g = make(bad, 14);
+    for (Integrator m : kAll)
+    {
+      dti::FiberBuffer b;
+      const dti::FiberResult r = TrackOne(g, Params(m, 0.3), Vector3(8, 1, 1), b);
+      ASSERT_TRUE(r.kept);
+      EXPECT_TRUE(r.endReason == Termination::InvalidTensor ||
+        r.endReason == Termination::LowAnisotropy || r.endReason == Termination::UndefinedDirection)
+        << dti::TerminationName(r.endReason);
+      ExpectFinite(b);
+      EXPECT_GT(PointOf(b, b.PointCount() - 1).x(), 13.0);
+      EXPECT_LT(PointOf(b, b.PointCount() - 1).x(), 13.64);
     }
   }
   // A small negative eigenvalue within the tolerance is accepted.
@@ -388,6 +409,32 @@ TEST(TrackingStopping, InvalidAndZeroTensors)
     tp.threshold = 0.0;
     EXPECT_EQ(TrackOne(zero, tp, Vector3(8, 1, 1), b).endReason, Termination::UndefinedDirection);
     EXPECT_EQ(TrackOne(zero, tp, Vector3(18, 1, 1), b).rejection, Termination::UndefinedDirection);
+  }
+}
+
+TEST(TrackingStopping, InvalidVoxelOfZeroWeightIsLeftOut)
+{
+  // A NaN voxel next to a seed on a voxel centre (or face) carries no weight there: the seed
+  // is tracked whichever cell floor() locates it in, and a seed moved by 1e-9 voxel away from
+  // the NaN gives the same fiber. (Before: the cell's eight corners were tested, so a seed at
+  // x = 10 was rejected when located in cell 10 and kept when located in cell 9.)
+  Tensor nan = Prolate(Vector3::UnitY());
+  nan(0, 0) = NAN;
+  const dti::TensorGrid g = SmallGrid({ { 21, 21, 3 } }, [&](int i, int j, int) {
+    return i == 11 && j == 10 ? nan : Prolate(Vector3::UnitY());
+  });
+  for (Integrator m : kAll)
+  {
+    dti::FiberBuffer a, b;
+    const dti::FiberResult ra = TrackOne(g, Params(m, 0.3), Vector3(10, 10, 1), a);
+    const dti::FiberResult rb = TrackOne(g, Params(m, 0.3), Vector3(10 - 1e-9, 10, 1), b);
+    ASSERT_TRUE(ra.kept) << dti::TerminationName(ra.rejection);
+    ASSERT_TRUE(rb.kept);
+    EXPECT_EQ(ra.pointCount, rb.pointCount);
+    ExpectFinite(a);
+    // Moving towards the NaN voxel gives it weight: the seed is then invalid.
+    EXPECT_EQ(TrackOne(g, Params(m, 0.3), Vector3(10 + 1e-6, 10, 1), b).rejection,
+      Termination::InvalidTensor);
   }
 }
 

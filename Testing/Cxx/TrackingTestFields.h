@@ -43,7 +43,7 @@ inline dti::TensorGrid GridOf(const dti::phantom::Parameters& p, double scale = 
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i)
         grid.SetTensor(grid.VoxelId(i, j, k), scale * dti::phantom::VoxelTensor(p, i, j, k));
-  grid.ClassifyVoxels(0, grid.VoxelCount(), 0.01);
+  grid.ClassifyVoxels(0, grid.VoxelCount());
   grid.FinishValidity();
   return grid;
 }
