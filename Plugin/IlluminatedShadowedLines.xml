@@ -237,7 +237,8 @@
           sharper shadow edges at the same place, up to about 1.5-3 texels per view pixel across
           the data's bounding sphere (beyond, edges are as sharp as the view's pixels and the map
           only costs memory and time; docs/rendering.md); memory is 12 bytes per texel. Clamped
-          to the GL's maximum texture size.
+          to the GL's maximum texture size; sizes below 256 (0 and negative ones included, which
+          Python and state files can set) become 256, with a warning.
         </Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

@@ -346,6 +346,17 @@ void vtkDTIIlluminatedLinesRepresentation::SetEnableShadows(bool on)
 }
 void vtkDTIIlluminatedLinesRepresentation::SetShadowMapSize(int size)
 {
+  // The property's range (IlluminatedShadowedLines.xml) holds only the GUI's slider: Python
+  // and state files can set anything. Below the range (0 and negative sizes included) the map
+  // is clamped to its smallest size, once per value set, with a warning.
+  if (size < MinimumShadowMapSize)
+  {
+    vtkWarningMacro(<< "ShadowMapSize " << size << " is below the smallest shadow map, "
+                    << MinimumShadowMapSize << " texels per side (expected "
+                    << MinimumShadowMapSize << " to 16384): using " << MinimumShadowMapSize
+                    << ".");
+    size = MinimumShadowMapSize;
+  }
   this->Mapper->SetShadowMapSize(size);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetShadowLineWidthFactor(double factor)

@@ -79,11 +79,14 @@ public:
   ///@}
 
   ///@{
-  /// Forwarded to the mapper (vtkDTIIlluminatedLinesMapper documents them).
+  /// Forwarded to the mapper (vtkDTIIlluminatedLinesMapper documents them). ShadowMapSize
+  /// below MinimumShadowMapSize (0 and negative included) becomes MinimumShadowMapSize, with a
+  /// warning.
   void SetLineLighting(bool on);
   void SetTangentColoring(bool on);
   void SetEnableShadows(bool on);
   void SetShadowMapSize(int size);
+  static constexpr int MinimumShadowMapSize = 256; ///< the property's range: 256 to 16384
   void SetShadowLineWidthFactor(double factor);
   void SetShadowStrength(double strength);
   void SetLightMode(int mode);

@@ -13,13 +13,25 @@ uniform float dtiHalfWidthNDC;
 flat in uvec2 dtiIdsVS[];
 flat out uvec2 dtiIds;
 
+// Segments shorter than this in the map's coordinates (in which the data's bounding sphere has
+// radius 1, isotropically: ~1e-6 of the data's size, the resolution of float positions) are
+// degenerate: a zero-length fiber (all points identical) draws nothing on screen, so it must
+// not cast a shadow either.
+const float dtiDegenerateLength = 1e-6;
+
 void main()
 {
+  vec3 segment = gl_in[1].gl_Position.xyz - gl_in[0].gl_Position.xyz;
+  if (dot(segment, segment) <= dtiDegenerateLength * dtiDegenerateLength)
+  {
+    return; // nothing emitted
+  }
   vec2 p0 = gl_in[0].gl_Position.xy;
   vec2 p1 = gl_in[1].gl_Position.xy;
   vec2 d = p1 - p0;
   float len = length(d);
-  // A segment seen end-on from the light covers a square of the line's width.
+  // A segment seen end-on from the light (not degenerate: it has a length along the light)
+  // covers a square of the line's width.
   vec2 t = len > 0.0 ? d / len : vec2(1.0, 0.0);
   vec2 along = t * dtiHalfWidthNDC;
   vec2 across = vec2(-t.y, t.x) * dtiHalfWidthNDC;
