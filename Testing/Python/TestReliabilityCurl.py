@@ -50,13 +50,15 @@ CHILD = textwrap.dedent("""
     import curlfibers
     simple.LoadPlugin(sys.argv[1], remote=False, ns=vars(simple))
     case = sys.argv[2]
-    fibers = [np.array([[0.0, 0.0, 0.0], [100.0, 0.0, 0.0]])]
+    # Two fibers for the worker case: vtkSMPTools runs a range of one on the calling thread.
+    fibers = [np.array([[0.0, y, 0.0], [100.0, y, 0.0]]) for y in range(2 if case == "worker" else 1)]
     iso = [1e-3, 0, 0, 0, 1e-3, 0, 0, 0, 1e-3]
-    data = curlfibers.polylines(fibers, {"Tensors": np.tile(iso, (2, 1))})
+    data = curlfibers.polylines(fibers, {"Tensors": np.tile(iso, (2 * len(fibers), 1))})
     data.GetPointData().SetActiveTensors("Tensors")
     src = curlfibers.producer(data)
-    if case == "worker":   # 1e7 vertices: the output arrays fit, the workers' scratch does not
-        curl = simple.DTISpiralCurl(Input=src, Frequency=1e4, SamplesPerTurn=63, CacheAnalysis=0)
+    if case == "worker":   # 2 x 5e6 vertices: the output arrays (1.1 GB) fit, the two worker
+        # threads' scratch (1.4 GB each, analysis not cached) does not
+        curl = simple.DTISpiralCurl(Input=src, Frequency=1e4, SamplesPerTurn=32, CacheAnalysis=0)
         room = 1.5
     else:                  # 1.6e8 vertices (~60 GB)
         curl = simple.DTISpiralCurl(Input=src, Frequency=1e4, SamplesPerTurn=1000)
