@@ -386,7 +386,7 @@
         <!-- Keep the tensor volume (e.g. a colour-coded slice) visible under the fibers. -->
         <Visibility replace_input="0" />
         <!-- Fibers come up lit and shadowed (the paper's rendering), not as Surface. -->
-        <Representation view="RenderView" type="Illuminated Shadowed Lines" />
+        <RepresentationType view="RenderView" type="Illuminated Shadowed Lines" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

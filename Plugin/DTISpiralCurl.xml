@@ -154,7 +154,7 @@
       <Hints>
         <ShowInMenu category="DTI" icon=":/DTIFibers/Icons/DTISpiralCurl.svg" />
         <!-- Curls come up lit and shadowed (the paper's rendering), not as Surface. -->
-        <Representation view="RenderView" type="Illuminated Shadowed Lines" />
+        <RepresentationType view="RenderView" type="Illuminated Shadowed Lines" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -27,7 +27,7 @@ for (pattern, name, _), curl in zip(example["PANELS"], example["curls"]):
                                                                        data.GetNumberOfCells()))
     d = point_array(data, "Displacement")
     points = vtk_to_numpy(data.GetPoints().GetData())
-    tensors = point_array(data, "Tensors").reshape(-1, 3, 3)
+    tensors = dtitest.tensors33(point_array(data, "Tensors"))
     eigenvalues = np.linalg.eigvalsh(tensors)  # ascending: l3, l2, l1
     a2 = A * eigenvalues[:, 1] / eigenvalues.sum(axis=1)
     size = np.linalg.norm(d, axis=1)

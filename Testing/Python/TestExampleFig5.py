@@ -21,9 +21,9 @@ example = runpy.run_path(script, run_name="__main__")
 fibers = dtitest.fetch(example["fibers"])
 limit = example["MAXIMUM_LENGTH"]
 check(fibers.GetNumberOfCells() > 2000, "%d fibers from one slice" % fibers.GetNumberOfCells())
-arc = dtitest.point_array(fibers, "ArcLength")
-check(arc.max() <= 2 * limit + 1e-6, "no fiber is longer than 2 x %.0f mm (longest %.2f mm)"
-      % (limit, arc.max()))
+length = vtk_to_numpy(fibers.GetCellData().GetArray("Length"))
+check(length.max() <= 2 * limit + 1e-6, "no fiber is longer than 2 x %.0f mm (longest %.2f mm)"
+      % (limit, length.max()))
 z = vtk_to_numpy(fibers.GetPoints().GetData())[:, 2]
 # The seeded (middle) slice of 32 voxels of 1 mm is at z = -0.5, its seeds jittered within the
 # voxels (z in [-1, 0]); a fiber goes at most Maximum Length from its seed.

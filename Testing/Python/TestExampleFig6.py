@@ -25,7 +25,7 @@ fibers, data = dtitest.fetch(example["fibers"]), dtitest.fetch(example["curl"])
 check(fibers.GetNumberOfCells() > 200 and data.GetNumberOfCells() == fibers.GetNumberOfCells(),
       "%d curls for %d tracked fibers" % (data.GetNumberOfCells(), fibers.GetNumberOfCells()))
 d = point_array(data, "Displacement")
-tensors = point_array(data, "Tensors").reshape(-1, 3, 3)
+tensors = dtitest.tensors33(point_array(data, "Tensors"))
 eigenvalues = np.linalg.eigvalsh(tensors)  # ascending: l3, l2, l1
 a2 = A * eigenvalues[:, 1] / eigenvalues.sum(axis=1)
 size = np.linalg.norm(d, axis=1)

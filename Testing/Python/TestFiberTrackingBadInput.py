@@ -93,13 +93,24 @@ with CapturedErrors() as log:
     f = simple.DTIFiberTracking(Input=p, SeedSource=seeds, ComputeE1=1, ComputeCl=1,
                                 ComputeEigenvalues=1)
     out = dtitest.fetch(f)
-check("3 of 180 tensors" in log.text, "invalid tensors counted in a warning")
+check("2 of 180 tensors" in log.text and "NaN or Inf" in log.text,
+      "non-finite tensors counted in a warning")
 check(out.GetNumberOfCells() == 2, "two seeds inside, two outside: 2 fibers")
 reasons = vtk_to_numpy(out.GetCellData().GetArray("TerminationReason"))
-check(np.all(reasons == 7), "both ends of both fibers: InvalidTensor (7)")
+check(np.all(reasons[:, 1] == 7), "forward ends: InvalidTensor (7) before the NaN cells")
+# The negative-definite voxel (5, 1, 1) is judged on the interpolated tensor: on the line
+# y = z = 1 that is (2 x - 11) good, valid down to its zero at x = 5.5 (FA 0 there:
+# LowAnisotropy), invalid below; at y = z = 0.5 it has a quarter of the weight against three
+# good voxels, the tensor stays positive and the fiber goes on to the volume's end.
+check(reasons[0, 0] in (1, 7), "through the negative voxel: InvalidTensor or LowAnisotropy")
+check(reasons[1, 0] == 5, "beside it (a quarter of the weight): LeftVolume")
 check(all_finite(out), "no NaN or Inf in the output")
+offsets = vtk_to_numpy(out.GetLines().GetOffsetsArray())
 x = vtk_to_numpy(out.GetPoints().GetData())[:, 0]
-check(x.min() > 5.9 and x.max() < 13.0 + 1e-9, "fibers stop before the cells of the bad voxels")
+first = x[offsets[0]:offsets[1]]
+check(first.min() > 5.5 - 1e-6 and x.max() < 13.0 + 1e-6,
+      "fibers stop where the interpolated tensor turns invalid (%.3f .. %.3f)"
+      % (first.min(), x.max()))
 rejected = vtk_to_numpy(out.GetFieldData().GetArray("RejectedSeeds")).ravel()
 check(rejected[5] == 2, "seeds outside rejected as LeftVolume")
 

@@ -36,7 +36,8 @@ def line_source(p1, p2, n):
 # --- Circles: every point on the circle through its seed; both ends reach MaximumLength. ---
 circles = simple.DTIPhantom(Pattern="Circles", Dimensions=[64, 64, 8], Spacing=[1, 1, 1])
 seeds = line_source([4, 0.25, 0], [28, 0.25, 0], 25)
-track = simple.DTIFiberTracking(Input=circles, SeedSource=seeds, MaximumLength=60.0)
+track = simple.DTIFiberTracking(OutputPrecision="Double", Input=circles, SeedSource=seeds,
+                                MaximumLength=60.0, ComputeTensors=1, ComputeArcLength=1)
 out = dtitest.fetch(track)
 lines = fibers(out)
 seed_ids = cell_array(out, "SeedId")
@@ -62,7 +63,7 @@ fa = point_array(out, "FA")
 check(np.all((fa > 0.6) & (fa <= 0.7334)), "FA on circles in [0.6, 0.733] (%.3f..%.3f)"
       % (fa.min(), fa.max()))
 tensors = point_array(out, "Tensors")
-check(tensors.shape[1] == 9, "Tensors has 9 components")
+check(tensors.shape[1] == 6, "Tensors has 6 components (XX YY ZZ XY YZ XZ)")
 
 # The FA on the fibers agrees with DTI Tensor Measures applied to the fiber's own tensors.
 measures = dtitest.fetch(simple.DTITensorMeasures(Input=track, ComputeFA=1))
@@ -95,7 +96,7 @@ check(out.GetPointData().GetArray("Cl") is None, "an array not asked for is abse
 helix = simple.DTIPhantom(Pattern="Helix", Dimensions=[48, 48, 48], Spacing=[1, 1, 1],
                           HelixPitch=40.0)
 seeds = line_source([6, 0, 0], [20, 0, 0], 8)
-out = dtitest.fetch(simple.DTIFiberTracking(Input=helix, SeedSource=seeds, MaximumLength=500.0))
+out = dtitest.fetch(simple.DTIFiberTracking(OutputPrecision="Double", Input=helix, SeedSource=seeds, MaximumLength=500.0))
 seed_points = vtk_to_numpy(dtitest.fetch(seeds).GetPoints().GetData())
 worst = 0.0
 for line, s in zip(fibers(out), cell_array(out, "SeedId")):
@@ -113,7 +114,7 @@ oblique = simple.DTIPhantom(Pattern="Oblique Bundle", Dimensions=[40, 24, 16],
                             Spacing=[0.5, 1.0, 1.5])
 seeds = line_source([-3, 1, 0], [3, -1, 0.5], 6)
 for method in ("Euler", "Runge-Kutta 2", "Runge-Kutta 4", "Runge-Kutta 4-5 (adaptive)"):
-    out = dtitest.fetch(simple.DTIFiberTracking(Input=oblique, SeedSource=seeds,
+    out = dtitest.fetch(simple.DTIFiberTracking(OutputPrecision="Double", Input=oblique, SeedSource=seeds,
                                                 IntegrationMethod=method))
     axis = np.array([1.0, 2.0, 3.0]) / np.sqrt(14.0)
     worst = 0.0
@@ -153,7 +154,7 @@ for x in seed_world:
 seed_data = vtkPolyData()
 seed_data.SetPoints(p)
 poly.GetClientSideObject().SetOutput(seed_data)
-out = dtitest.fetch(simple.DTIFiberTracking(Input=producer, SeedSource=poly, MaximumLength=30.0))
+out = dtitest.fetch(simple.DTIFiberTracking(OutputPrecision="Double", Input=producer, SeedSource=poly, MaximumLength=30.0))
 worst = 0.0
 for line, sid in zip(fibers(out), cell_array(out, "SeedId")):
     local = line @ R  # back into the phantom's frame
@@ -164,7 +165,7 @@ check(len(fibers(out)) == 3 and worst < 0.02,
 
 # --- Fig. 5 workflow: seed the whole middle slice, short fibers, one filter. ---
 brain = simple.DTIPhantom(Pattern="Brain-like", Dimensions=[48, 48, 24])
-track = simple.DTIFiberTracking(Input=brain, SeedingMode="Slice", MaximumLength=6.0)
+track = simple.DTIFiberTracking(OutputPrecision="Double", Input=brain, SeedingMode="Slice", MaximumLength=6.0)
 out = dtitest.fetch(track)
 seeds_total = out.GetFieldData().GetArray("NumberOfSeeds").GetValue(0)
 check(seeds_total == 48 * 48, "Slice seeding: one seed per voxel of the middle slice")
@@ -180,13 +181,13 @@ check(np.all(point_array(out, "FA") >= 0.2), "every point above the threshold")
 sl = simple.Slice(Input=brain)
 sl.SliceType = "Plane"
 sl.SliceType.Normal = [0, 0, 1]
-via_slice = dtitest.fetch(simple.DTIFiberTracking(Input=brain, SeedSource=sl, MaximumLength=6.0))
+via_slice = dtitest.fetch(simple.DTIFiberTracking(OutputPrecision="Double", Input=brain, SeedSource=sl, MaximumLength=6.0))
 check(via_slice.GetNumberOfCells() > 500, "a Slice filter works as seed source (%d fibers)"
       % via_slice.GetNumberOfCells())
 
 # --- Jittered seeds: reproducible; identical output for 1, 2 and 4 threads. ---
 small = simple.DTIPhantom(Pattern="Brain-like", Dimensions=[32, 32, 12])
-track = simple.DTIFiberTracking(Input=small, SeedsPerVoxel=2, RandomSeed=5, MaximumLength=8.0,
+track = simple.DTIFiberTracking(OutputPrecision="Double", Input=small, SeedsPerVoxel=2, RandomSeed=5, MaximumLength=8.0,
                                 ComputeE1=1, IntegrationMethod="Runge-Kutta 4-5 (adaptive)")
 # A threaded backend, if this VTK has one (Debian's ParaView defaults to Sequential).
 backends = [b for b in ("STDThread",) if vtkSMPTools.SetBackend(b)]

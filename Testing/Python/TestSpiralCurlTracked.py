@@ -14,7 +14,7 @@ A, W = 2.0, 1.0
 phantom = simple.DTIPhantom(Pattern=0, Dimensions=[32, 32, 8], Spacing=[2, 2, 2],
                             MinimumLinearity=0.2)
 tracking = simple.DTIFiberTracking(Input=phantom, SeedingMode=1, SeedSliceAxis=0,
-                                   ComputeTensors=1)
+                                   ComputeTensors=1, ComputeArcLength=1)
 fibers = dtitest.fetch(tracking)
 check(fibers.GetNumberOfCells() > 100, "%d fibers tracked" % fibers.GetNumberOfCells())
 curl = simple.DTISpiralCurl(Input=tracking, Tensors=["POINTS", "Tensors"], Amplitude=A,

@@ -55,6 +55,16 @@ def point_array(data, name):
     return vtk_to_numpy(array)
 
 
+def tensors33(values):
+    """(n, 3, 3) matrices from a tensor array of 9 (row-major) or 6 (XX YY ZZ XY YZ XZ, VTK's
+    symmetric order, as DTI Fiber Tracking writes them) components."""
+    values = np.asarray(values, dtype=float)
+    if values.shape[1] == 9:
+        return values.reshape(-1, 3, 3)
+    xx, yy, zz, xy, yz, xz = values.T
+    return np.stack([xx, xy, xz, xy, yy, yz, xz, yz, zz], axis=1).reshape(-1, 3, 3)
+
+
 def point_coordinates(image):
     """World coordinates of the points of a vtkImageData, shape (n, 3), VTK point order."""
     nx, ny, nz = image.GetDimensions()
