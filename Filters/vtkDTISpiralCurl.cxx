@@ -563,7 +563,11 @@ vtkSmartPointer<vtkPolyData> vtkDTISpiralCurl::Analyze(vtkPolyData* input, vtkDa
     if (!array.inData)
     {
       for (vtkIdType k = 0; k < total; ++k)
+      {
+        if (k % (1 << 20) == 0 && this->CheckAbort())
+          return nullptr; // one thread, a virtual call per tuple: long on big outputs
         array.out->SetTuple(k, nearest[k], array.in);
+      }
     }
   }
 
