@@ -229,7 +229,8 @@ int vtkDTISpiralCurl::RequestData(
   return 0;
 }
 
-int vtkDTISpiralCurl::Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkDTISpiralCurl::Execute(
+  vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataObject* inputObject = vtkDataObject::GetData(inputVector[0], 0);
   vtkDataObject* outputObject = vtkDataObject::GetData(outputVector, 0);

@@ -282,8 +282,8 @@ bool vtkDTISpiralCurl::CountVertices(
   return true;
 }
 
-bool vtkDTISpiralCurl::FitsMemory(
-  vtkPolyData* input, const std::vector<vtkIdType>& offsets, bool verticesAreInputPoints, bool analyze)
+bool vtkDTISpiralCurl::FitsMemory(vtkPolyData* input, const std::vector<vtkIdType>& offsets,
+  bool verticesAreInputPoints, bool analyze)
 {
   // Per output vertex, the arrays this execution makes: the curl points, Displacement, and on
   // an analysis the cached analysis, the connectivity and the carried point arrays.
@@ -329,7 +329,8 @@ bool vtkDTISpiralCurl::FitsMemory(
     request << " (one fiber)";
   std::ostringstream parameters;
   parameters << " (SamplesPerTurn = " << this->SamplesPerTurn
-             << " vertices per turn of 2 pi / Frequency = " << 2 * 3.14159265358979 / this->Frequency
+             << " vertices per turn of 2 pi / Frequency = "
+             << 2 * 3.14159265358979 / this->Frequency
              << " world units, about " << dtivtk::FormatBytes(total > 0 ? bytes / total : 0)
              << " per vertex)";
   std::string why;

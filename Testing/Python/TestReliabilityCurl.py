@@ -17,7 +17,6 @@ import os
 import subprocess
 import sys
 import textwrap
-import time
 
 import numpy as np
 
@@ -51,7 +50,8 @@ CHILD = textwrap.dedent("""
     simple.LoadPlugin(sys.argv[1], remote=False, ns=vars(simple))
     case = sys.argv[2]
     # Two fibers for the worker case: vtkSMPTools runs a range of one on the calling thread.
-    fibers = [np.array([[0.0, y, 0.0], [100.0, y, 0.0]]) for y in range(2 if case == "worker" else 1)]
+    fibers = [np.array([[0.0, y, 0.0], [100.0, y, 0.0]])
+              for y in range(2 if case == "worker" else 1)]
     iso = [1e-3, 0, 0, 0, 1e-3, 0, 0, 0, 1e-3]
     data = curlfibers.polylines(fibers, {"Tensors": np.tile(iso, (2 * len(fibers), 1))})
     data.GetPointData().SetActiveTensors("Tensors")
@@ -104,7 +104,8 @@ def child(case, limit_mb):
 # The budget refuses the 60 GB request before allocating: quickly, with the size and the way out.
 out, text = child("budget", 1000)
 check("SURVIVED points=0 " in out, "budget: the output is empty")
-check("%d vertices" % vertices_of(1, 100.0, 1e4, 1000) in text and "GiB" in text and "needs about" in text,
+check("%d vertices" % vertices_of(1, 100.0, 1e4, 1000) in text and "GiB" in text
+      and "needs about" in text,
       "budget: the error gives the vertex count and the size")
 check("DTIFIBERS_MEMORY_LIMIT_MB" in text and "Lower Frequency or SamplesPerTurn" in text,
       "budget: the error says how to get it to fit")
