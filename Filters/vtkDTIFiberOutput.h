@@ -3,10 +3,10 @@
 //
 // Why a class of its own: the output is most of the filter's memory (a whole brain is 10^8
 // points and more), so it is written once, in its final precision and layout, and never copied:
-// - each column (points, FA, arc length, tensors) is one malloc'd buffer grown with realloc
-//   (glibc moves large blocks with mremap, so growing costs no copy and no second resident
-//   copy), filled in parallel from the threads' fiber buffers after each block of seeds, and
-//   handed to a VTK array without a copy at the end (SetArray with VTK_DATA_ARRAY_FREE);
+// - each column (points, FA, arc length, tensors) is one anonymous mapping grown with mremap
+//   (no copy, no second resident copy; huge pages advised), filled in parallel from the
+//   threads' fiber buffers after each block of seeds, and handed to a VTK array without a
+//   copy at the end (SetArray with FreeColumn as its free function);
 // - single precision by default (12 bytes a point, 4 per scalar; the tracker's double results
 //   are rounded once, to nearest), double on request (OutputPrecision);
 // - tensors as 6 components (XX YY ZZ XY YZ XZ, VTK's symmetric order), not 9;
@@ -34,6 +34,9 @@ struct FiberRecord
   const dti::FiberBuffer* buffer = nullptr;
 };
 
+/// Frees what Column::Release gave away (VTK arrays call it as their free function).
+void FreeColumn(void* values);
+
 /// A growable buffer of T that can be handed to a VTK array without a copy.
 template <class T>
 class Column
@@ -49,7 +52,8 @@ public:
   T* Data() { return this->Values; }
   const T* Data() const { return this->Values; }
   std::size_t Size() const { return this->Count; }
-  /// Gives the values away (shrunk to size); the column is empty afterwards. Caller frees.
+  /// Gives the values away (shrunk to size); the column is empty afterwards. Free them with
+  /// FreeColumn.
   T* Release();
 
 private:

@@ -435,12 +435,14 @@ bool vtkDTIFiberTracking::Track(const dti::TensorGrid& grid, const dti::Tracking
   if (!this->CheckReach(grid, p))
     return false;
   const vtkIdType seedCount = seeds.Size();
-  // Memory: the threads' buffers hold one block in double precision (88 bytes a point at
-  // most); a block is small enough that its worst case fits an eighth of the budget.
+  // Blocks: about 1/64 of the seeds each (progress, abort), so that the threads' buffers (one
+  // block in double precision, up to 88 bytes a point) stay a few percent of the output and
+  // warm in cache from block to block; at most 16384 seeds, and small enough that a block's
+  // worst case fits an eighth of the memory budget.
   const double perSeed = PointsPerSeedBound(p) * 88.0;
   const double budget = static_cast<double>(dtivtk::MemoryBudget());
   const vtkIdType blockSize = std::max<vtkIdType>(16,
-    std::min<vtkIdType>(std::max<vtkIdType>(4096, seedCount / 50),
+    std::min<vtkIdType>(std::min<vtkIdType>(16384, std::max<vtkIdType>(64, (seedCount + 63) / 64)),
       static_cast<vtkIdType>(std::min(1e9, budget / 8 / perSeed))));
   const double worst = perSeed / 88.0 * static_cast<double>(seedCount) * 24.0;
   if (worst > budget)

@@ -147,6 +147,8 @@ protected:
   int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
   /// Execute(), with allocation failure reported as an error and an empty output.
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// Asks DTI Fiber Tracking upstream for its Tensors (vtkDTIFiberTracking::REQUEST_TENSORS).
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
   vtkDTISpiralCurl(const vtkDTISpiralCurl&) = delete;

@@ -1,9 +1,11 @@
 // vtkDTISpiralCurlChecks.cxx: what vtkDTISpiralCurl checks before it allocates anything: the
 // parameters, the blocks of a composite input, the tensor array, the points, the output's
-// vertex count and the memory that output needs against the budget of vtkDTIMemoryBudget.h.
+// vertex count and the memory that output needs against the budget of vtkDTIMemoryBudget.h;
+// and what it asks of its input (the tracking's Tensors).
 #include "vtkDTISpiralCurlInternals.h"
 
 #include "DTISpiralCurl.h"
+#include "vtkDTIFiberTracking.h" // REQUEST_TENSORS
 #include "vtkDTIMemoryBudget.h"
 #include "vtkDTITensorArrays.h"
 
@@ -14,6 +16,8 @@
 #include <vtkCompositeDataSet.h>
 #include <vtkIdList.h>
 #include <vtkInformation.h>
+#include <vtkInformationIntegerRequestKey.h>
+#include <vtkInformationVector.h>
 
 #include <string>
 #include <vtkPointData.h>
@@ -349,4 +353,17 @@ bool vtkDTISpiralCurl::FitsMemory(vtkPolyData* input, const std::vector<vtkIdTyp
                     << ". It can be aborted; lower Frequency or SamplesPerTurn for less.");
   }
   return true;
+}
+
+int vtkDTISpiralCurl::RequestUpdateExtent(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  if (!this->Superclass::RequestUpdateExtent(request, inputVector, outputVector))
+    return 0;
+  // Fibers from DTI Fiber Tracking carry no Tensors by default (its lean output): ask for them.
+  // The key travels upstream through pass-through filters (ParaView's post filter among them);
+  // other sources ignore it.
+  for (int i = 0; i < inputVector[0]->GetNumberOfInformationObjects(); ++i)
+    inputVector[0]->GetInformationObject(i)->Set(vtkDTIFiberTracking::REQUEST_TENSORS(), 1);
+  return 1;
 }

@@ -25,7 +25,7 @@ import time
 
 # (name, pattern label, dimensions, seeding mode) of the tracking workloads.
 WORKLOADS = {
-    "circles-slice": ("Circles", 3, [128, 128, 16], 1),
+    "circles-slice": ("Circles", 3, [64, 64, 8], 1),
     "helix-slice": ("Helix", 4, [96, 96, 48], 1),
     "brain-slice": ("Brain-like", 7, [145, 174, 145], 1),
 }
@@ -102,7 +102,8 @@ def run_child(plugin, workload, what, repeat):
     env = dict(os.environ)
     lib = os.path.dirname(os.path.abspath(plugin))
     env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else "")
-    out = subprocess.run([sys.executable, os.path.abspath(__file__), "--child", "--plugin", plugin,
+    # pvpython's sys.executable is not a usable interpreter path: name the program.
+    out = subprocess.run([os.environ.get("PVPYTHON", "/usr/bin/pvpython"), os.path.abspath(__file__), "--child", "--plugin", plugin,
                           "--workload", workload, "--what", what, "--repeat", str(repeat)],
                          env=env, capture_output=True, text=True, check=True).stdout
     line = [l for l in out.splitlines() if l.startswith("RESULT ")][-1]
@@ -122,7 +123,7 @@ def main():
     parser.add_argument("--plugin", action="append", required=True)
     parser.add_argument("--core", help="BenchTrackingWorkload of the build")
     parser.add_argument("--workload", action="append")
-    parser.add_argument("--what", default="tracking")
+    parser.add_argument("--what", default="tracking,curl,measures")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--child", action="store_true")
@@ -139,7 +140,7 @@ def main():
     rows = []
     for rnd in range(args.rounds):
         for w in workloads:
-            for what in ("tracking", "curl", "measures"):
+            for what in args.what.split(","):
                 for plugin in args.plugin:
                     r = run_child(plugin, w, what, args.repeat)
                     r["round"] = rnd
