@@ -26,9 +26,9 @@ phantom = simple.DTIPhantom(Pattern="Brain-like")
 # 2. Measures: FA (on by default) and the direction-encoded colour map |e1| x FA.
 measures = simple.DTITensorMeasures(Input=phantom, ComputeDirectionColor=1)
 # 3. Fibers from every voxel of the middle axial slice, the tensors kept for the curls.
-fibers = simple.DTIFiberTracking(Input=measures, SeedingMode="Slice", SeedSliceAxis="Z (k)",
-                                 ComputeTensors=1)
-# 4. Spiral curls around each fiber (Eq. 11; A = 2 mm, W = 1 rad/mm by default).
+fibers = simple.DTIFiberTracking(Input=measures, SeedingMode="Slice", SeedSliceAxis="Z (k)")
+# 4. Spiral curls around each fiber (Eq. 11; A = 2 mm, W = 1 rad/mm by default); the curl asks
+# the tracking for the tensors it needs, so nothing is switched on above.
 curls = simple.DTISpiralCurl(Input=fibers)
 
 view = simple.CreateView("RenderView")
