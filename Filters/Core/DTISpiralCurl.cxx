@@ -1,6 +1,8 @@
 // DTISpiralCurl.cxx: spiral curls of one fiber (see DTISpiralCurl.h for every rule).
 #include "DTISpiralCurl.h"
 
+#include "DTIRandom.h"
+
 #include "DTIEigenSystem.h"
 #include "DTISpiralCurlWarmFrame.h"
 
@@ -18,14 +20,7 @@ namespace
 {
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
-// splitmix64, the same mixer as the phantom noise (docs/phantom.md).
-inline std::uint64_t SplitMix64(std::uint64_t z)
-{
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+using dti::SplitMix64; // DTIRandom.h: the same mixer as the phantom noise and the seeds
 
 // Unit vector of v, or zero when v has no direction (zero or non-finite length). The vector is
 // first divided by its largest |component| so that neither 1e-300 nor 1e300 lengths break it.
