@@ -14,6 +14,7 @@ vtk_module_add_module(DTIFibers::Filters
   PRIVATE_CLASSES
     vtkDTITensorArrays
     vtkDTIMemoryBudget
+    vtkDTIArrayMemory
     vtkDTIFiberOutput
     vtkDTINrrdReaderChecks)
 # vtkDTIFiberTracking's second translation unit and private header.

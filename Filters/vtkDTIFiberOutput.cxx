@@ -1,5 +1,6 @@
 #include "vtkDTIFiberOutput.h"
 
+#include "vtkDTIArrayMemory.h"
 #include "vtkDTIMemoryBudget.h"
 #include "vtkDTITensorArrays.h"
 
@@ -16,10 +17,6 @@
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
-
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -29,61 +26,10 @@
 
 namespace dtivtk
 {
-namespace
-{
-// The columns' memory. On Linux each column is an anonymous mapping of its own: grown with
-// mremap (the kernel moves page tables; nothing is copied, whatever glibc's heap does: measured,
-// realloc copied 44 ms of the 80 ms the output cost on the Circles slice workload), and advised
-// to use transparent huge pages, because fresh memory is expensive to touch for the first time
-// with 4 KiB pages (0.4 GB/s on the 2-core VM of docs/, 5-10 GB/s with 2 MiB pages:
-// Testing/Benchmarks/first_touch.c). The mapping's length is kept in a header page before the
-// values, for the free function that VTK calls (vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED).
-constexpr std::size_t kHeader = 4096;
-
-std::size_t MappingLength(std::size_t bytes)
-{
-  return (kHeader + bytes + 4095) & ~static_cast<std::size_t>(4095);
-}
-
-void* Grow(void* values, std::size_t bytes)
-{
-#ifdef __linux__
-  const std::size_t length = MappingLength(bytes);
-  void* base = MAP_FAILED;
-  if (!values)
-    base = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  else
-  {
-    void* old = static_cast<char*>(values) - kHeader;
-    base = mremap(old, *static_cast<std::size_t*>(old), length, MREMAP_MAYMOVE);
-  }
-  if (base == MAP_FAILED)
-    return nullptr;
-  madvise(base, length, MADV_HUGEPAGE);
-  *static_cast<std::size_t*>(base) = length;
-  return static_cast<char*>(base) + kHeader;
-#else
-  return std::realloc(values, bytes);
-#endif
-}
-} // namespace
-
-void FreeColumn(void* values)
-{
-  if (!values)
-    return;
-#ifdef __linux__
-  void* base = static_cast<char*>(values) - kHeader;
-  munmap(base, *static_cast<std::size_t*>(base));
-#else
-  std::free(values);
-#endif
-}
-
 template <class T>
 Column<T>::~Column()
 {
-  FreeColumn(this->Values);
+  FreeMemory(this->Values);
 }
 
 template <class T>
@@ -92,7 +38,7 @@ bool Column<T>::Reserve(std::size_t n)
   if (n <= this->Capacity)
     return true;
   const std::size_t grown = std::max<std::size_t>({ n, this->Capacity + this->Capacity / 2, 1024 });
-  void* values = Grow(this->Values, grown * sizeof(T));
+  void* values = GrowMemory(this->Values, grown * sizeof(T));
   if (!values)
     return false;
   this->Values = static_cast<T*>(values);
@@ -107,12 +53,12 @@ T* Column<T>::Release()
   if (values && this->Count < this->Capacity && this->Count > 0)
   {
     // Shrinking in place never fails; keep the larger block if it does.
-    if (void* shrunk = Grow(values, this->Count * sizeof(T)))
+    if (void* shrunk = GrowMemory(values, this->Count * sizeof(T)))
       values = static_cast<T*>(shrunk);
   }
   if (this->Count == 0)
   {
-    FreeColumn(values);
+    FreeMemory(values);
     values = nullptr;
   }
   this->Values = nullptr;
@@ -256,10 +202,7 @@ vtkSmartPointer<ArrayOf<T>> Adopt(Column<T>& column, const char* name, int compo
   a->SetNumberOfComponents(components);
   const vtkIdType size = static_cast<vtkIdType>(column.Size());
   if (T* values = column.Release())
-  {
-    a->SetArray(values, size, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
-    a->SetArrayFreeFunction(FreeColumn);
-  }
+    AdoptMemory(a, values, size);
   return a;
 }
 
@@ -294,7 +237,7 @@ void FiberOutput::MoveColumns(PointColumns<T>& c, vtkPolyData* output, bool keep
   vtkPointData* pd = output->GetPointData();
   if (this->Options.tensors && keepTensors)
     pd->SetTensors(Adopt(c.tensors, kTensors, 6));
-  FreeColumn(c.tensors.Release()); // dropped: only the eigen outputs needed them
+  FreeMemory(c.tensors.Release()); // dropped: only the eigen outputs needed them
   if (this->Options.arcLength)
     pd->AddArray(Adopt(c.arc, kArcLength, 1));
   if (this->Options.fa)

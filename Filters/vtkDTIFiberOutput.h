@@ -3,10 +3,10 @@
 //
 // Why a class of its own: the output is most of the filter's memory (a whole brain is 10^8
 // points and more), so it is written once, in its final precision and layout, and never copied:
-// - each column (points, FA, arc length, tensors) is one anonymous mapping grown with mremap
-//   (no copy, no second resident copy; huge pages advised), filled in parallel from the
-//   threads' fiber buffers after each block of seeds, and handed to a VTK array without a
-//   copy at the end (SetArray with FreeColumn as its free function);
+// - each column (points, FA, arc length, tensors) is one block of vtkDTIArrayMemory.h, grown
+//   without a copy (mremap) and with huge pages (measured: realloc copied 44 of the 80 ms the
+//   output cost on the Circles slice), filled in parallel from the threads' fiber buffers after
+//   each block of seeds, and handed to a VTK array without a copy at the end;
 // - single precision by default (12 bytes a point, 4 per scalar; the tracker's double results
 //   are rounded once, to nearest), double on request (OutputPrecision);
 // - tensors as 6 components (XX YY ZZ XY YZ XZ, VTK's symmetric order), not 9;
@@ -34,9 +34,6 @@ struct FiberRecord
   const dti::FiberBuffer* buffer = nullptr;
 };
 
-/// Frees what Column::Release gave away (VTK arrays call it as their free function).
-void FreeColumn(void* values);
-
 /// A growable buffer of T that can be handed to a VTK array without a copy.
 template <class T>
 class Column
@@ -53,7 +50,7 @@ public:
   const T* Data() const { return this->Values; }
   std::size_t Size() const { return this->Count; }
   /// Gives the values away (shrunk to size); the column is empty afterwards. Free them with
-  /// FreeColumn.
+  /// dtivtk::FreeMemory.
   T* Release();
 
 private:

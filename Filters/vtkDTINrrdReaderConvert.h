@@ -5,6 +5,7 @@
 #pragma once
 
 #include "DTINrrdGeometry.h"
+#include "vtkDTIArrayMemory.h"
 
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkAlgorithm.h>
@@ -109,31 +110,7 @@ bool ForBlocks(vtkAlgorithm* algorithm, std::size_t n, Work&& work)
   return true;
 }
 
-/// Gives `array` room for `tuples` tuples, from malloc (freed by the array); throws
-/// std::bad_alloc when that memory is not there. (VTK's own SetNumberOfTuples prints "Unable to
-/// allocate" and then aborts the process: it must not be asked for what may not fit.)
-template <typename T>
-void AllocateTuples(vtkAOSDataArrayTemplate<T>* array, vtkIdType tuples)
-{
-  const std::size_t values =
-    static_cast<std::size_t>(tuples) * static_cast<std::size_t>(array->GetNumberOfComponents());
-  if (values == 0)
-  {
-    array->SetNumberOfTuples(0);
-    return;
-  }
-  if (values > std::numeric_limits<std::size_t>::max() / sizeof(T))
-  {
-    throw std::bad_alloc();
-  }
-  T* memory = static_cast<T*>(std::malloc(values * sizeof(T)));
-  if (!memory)
-  {
-    throw std::bad_alloc();
-  }
-  array->SetArray(
-    memory, static_cast<vtkIdType>(values), 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
-}
+using dtivtk::AllocateTuples; // vtkDTIArrayMemory.h: throws std::bad_alloc instead of aborting
 
 // Counts voxels with a NaN or Inf sample per thread.
 struct NonFiniteCounter

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "DTISpiralCurl.h"
+#include "vtkDTIArrayMemory.h"
 #include "vtkDTISpiralCurl.h"
 
 #include <vtkAOSDataArrayTemplate.h>
@@ -75,24 +76,7 @@ struct TupleReader
   }
 };
 
-// Gives `array` `tuples` tuples. VTK's own allocation (SetNumberOfTuples) calls abort() when
-// memory runs out in Debian's build of ParaView (no NDEBUG), which nothing can catch; an AOS
-// array here gets its memory from malloc instead, and a failure throws std::bad_alloc, which
-// vtkDTISpiralCurl::RequestData reports. Other arrays (strings, bits) allocate with new, which
-// throws by itself.
-inline void AllocateTuples(vtkAbstractArray* array, vtkIdType tuples)
-{
-  const vtkIdType values = tuples * array->GetNumberOfComponents();
-  if (array->GetArrayType() != vtkAbstractArray::AoSDataArrayTemplate || values <= 0)
-  {
-    array->SetNumberOfTuples(tuples);
-    return;
-  }
-  void* memory = std::malloc(static_cast<std::size_t>(values) * array->GetDataTypeSize());
-  if (!memory)
-    throw std::bad_alloc();
-  array->SetVoidArray(memory, values, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
-}
+using dtivtk::AllocateTuples; // vtkDTIArrayMemory.h: catchable, huge pages
 
 // Asks the kernel to back the 2 MiB-aligned interior of a fresh, not yet touched buffer with
 // transparent huge pages (Linux, THP in "madvise" or "always" mode; a no-op elsewhere). The
