@@ -296,9 +296,11 @@ int vtkDTINrrdReader::RequestInformation(
     this->SetErrorCode(vtkErrorCode::FileFormatError);
     return 1;
   }
+  // The measurement frame changes values, not the geometry: it is checked in RequestData, so
+  // that a reader created with its FileName first (paraview.simple, the GUI's File > Open)
+  // says nothing about a frame that ApplyMeasurementFrame, set just after, will not use.
   Plan plan;
-  if (!MakePlan(header.nrrd, OptionsOf(this->OutputSpace, this->ApplyMeasurementFrame != 0),
-        plan, error))
+  if (!MakePlan(header.nrrd, OptionsOf(this->OutputSpace, false), plan, error))
   {
     vtkErrorMacro("Cannot use the NRRD file '" << this->FileName << "': " << error << ".");
     this->SetErrorCode(vtkErrorCode::FileFormatError);
