@@ -254,6 +254,19 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
     }
     size = maxSize;
   }
+  const int fits = vtkDTILineShadowMap::SizeThatFits(size, 256);
+  if (fits < size)
+  {
+    if (this->WarnedMemorySize != size)
+    {
+      vtkWarningMacro(<< "ShadowMapSize " << size << " needs "
+                      << vtkDTILineShadowMap::BytesFor(size) / 1073741824.0
+                      << " GiB of textures, more than this process can get now; using " << fits
+                      << " (" << vtkDTILineShadowMap::BytesFor(fits) / 1073741824.0 << " GiB).");
+      this->WarnedMemorySize = size;
+    }
+    size = fits;
+  }
   if (!this->VBOs->GetVBO(kFiberIdAttribute))
   {
     this->ShadowsFailed("the input has no \"dtiFiberIds\" array (feed the mapper through "

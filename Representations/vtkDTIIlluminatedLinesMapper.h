@@ -164,6 +164,7 @@ private:
   vtkMTimeType MapBuffersTime = 0;
   int ShadowMapRenderCount = 0;
   int WarnedSize = 0;
+  int WarnedMemorySize = 0; // the ShadowMapSize last reduced to fit the memory, with a warning
   /// Whether the clamp to vtkDTILineShadowMap::MaximumLineWidth was reported.
   bool WarnedLineWidth = false;
 };

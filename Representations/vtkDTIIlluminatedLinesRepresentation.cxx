@@ -21,6 +21,7 @@
 #include <vtkScalarsToColors.h>
 #include <vtkTransform.h>
 
+#include <cmath>
 #include <vector>
 
 vtkStandardNewMacro(vtkDTIIlluminatedLinesRepresentation);
@@ -263,61 +264,137 @@ void vtkDTIIlluminatedLinesRepresentation::SetInterpolateScalarsBeforeMapping(in
 }
 
 //------------------------------------------------------------------------------
-// Property and actor.
+// Property and actor. Python and state files can set any double: vtkProperty's clamps let a
+// NaN through to the shaders (undefined colours, or no lines), so non-finite values are
+// refused here with a warning.
+bool vtkDTIIlluminatedLinesRepresentation::Finite(
+  const char* property, std::initializer_list<double> values)
+{
+  for (const double value : values)
+  {
+    if (!std::isfinite(value))
+    {
+      vtkWarningMacro(<< property << " = " << value
+                      << " is not a finite number: ignored, the previous value is kept.");
+      return false;
+    }
+  }
+  return true;
+}
+
 void vtkDTIIlluminatedLinesRepresentation::SetAmbientColor(double r, double g, double b)
 {
+  if (!this->Finite("AmbientColor", { r, g, b }))
+  {
+    return;
+  }
   this->Property->SetAmbientColor(r, g, b);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetDiffuseColor(double r, double g, double b)
 {
+  if (!this->Finite("DiffuseColor", { r, g, b }))
+  {
+    return;
+  }
   this->Property->SetDiffuseColor(r, g, b);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetSpecularColor(double r, double g, double b)
 {
+  if (!this->Finite("SpecularColor", { r, g, b }))
+  {
+    return;
+  }
   this->Property->SetSpecularColor(r, g, b);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetAmbient(double value)
 {
+  if (!this->Finite("Ambient", { value }))
+  {
+    return;
+  }
   this->Property->SetAmbient(value);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetDiffuse(double value)
 {
+  if (!this->Finite("Diffuse", { value }))
+  {
+    return;
+  }
   this->Property->SetDiffuse(value);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetSpecular(double value)
 {
+  if (!this->Finite("Specular", { value }))
+  {
+    return;
+  }
   this->Property->SetSpecular(value);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetSpecularPower(double value)
 {
+  if (!this->Finite("SpecularPower", { value }))
+  {
+    return;
+  }
   this->Property->SetSpecularPower(value);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetLineWidth(double width)
 {
+  if (!this->Finite("LineWidth", { width }))
+  {
+    return;
+  }
   this->Property->SetLineWidth(static_cast<float>(width));
 }
 void vtkDTIIlluminatedLinesRepresentation::SetOpacity(double opacity)
 {
+  if (!this->Finite("Opacity", { opacity }))
+  {
+    return;
+  }
   this->Property->SetOpacity(opacity);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetPosition(double x, double y, double z)
 {
+  if (!this->Finite("Position", { x, y, z }))
+  {
+    return;
+  }
   this->Actor->SetPosition(x, y, z);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetScale(double x, double y, double z)
 {
+  if (!this->Finite("Scale", { x, y, z }))
+  {
+    return;
+  }
   this->Actor->SetScale(x, y, z);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetOrientation(double x, double y, double z)
 {
+  if (!this->Finite("Orientation", { x, y, z }))
+  {
+    return;
+  }
   this->Actor->SetOrientation(x, y, z);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetOrigin(double x, double y, double z)
 {
+  if (!this->Finite("Origin", { x, y, z }))
+  {
+    return;
+  }
   this->Actor->SetOrigin(x, y, z);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetUserTransform(const double matrix[16])
 {
+  for (int i = 0; i < 16; ++i)
+  {
+    if (!this->Finite("UserTransform", { matrix[i] }))
+    {
+      return;
+    }
+  }
   vtkNew<vtkTransform> transform;
   transform->SetMatrix(matrix);
   this->Actor->SetUserTransform(transform);
@@ -361,10 +438,18 @@ void vtkDTIIlluminatedLinesRepresentation::SetShadowMapSize(int size)
 }
 void vtkDTIIlluminatedLinesRepresentation::SetShadowLineWidthFactor(double factor)
 {
+  if (!this->Finite("ShadowLineWidthFactor", { factor }))
+  {
+    return;
+  }
   this->Mapper->SetShadowLineWidthFactor(factor);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetShadowStrength(double strength)
 {
+  if (!this->Finite("ShadowStrength", { strength }))
+  {
+    return;
+  }
   this->Mapper->SetShadowStrength(strength);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetLightMode(int mode)
@@ -373,10 +458,18 @@ void vtkDTIIlluminatedLinesRepresentation::SetLightMode(int mode)
 }
 void vtkDTIIlluminatedLinesRepresentation::SetLightAzimuth(double degrees)
 {
+  if (!this->Finite("LightAzimuth", { degrees }))
+  {
+    return;
+  }
   this->Mapper->SetLightAzimuth(degrees);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetLightElevation(double degrees)
 {
+  if (!this->Finite("LightElevation", { degrees }))
+  {
+    return;
+  }
   this->Mapper->SetLightElevation(degrees);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetLightDirection(double x, double y, double z)

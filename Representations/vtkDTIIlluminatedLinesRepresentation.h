@@ -23,6 +23,8 @@
 #include <vtkSmartPointer.h>
 #include <vtkWeakPointer.h> // for LastDelivered
 
+#include <initializer_list> // for Finite
+
 class vtkDTIIlluminatedLinesMapper;
 class vtkDTILineAttributes;
 class vtkDataSet;
@@ -126,6 +128,11 @@ protected:
   double DataBounds[6];
 
 private:
+  /// True when every value is finite; otherwise a warning that names `property` (the value is
+  /// ignored, the property keeps its previous value): a NaN would reach the shaders.
+  bool Finite(const char* property, std::initializer_list<double> values);
+
+
   vtkDTIIlluminatedLinesRepresentation(const vtkDTIIlluminatedLinesRepresentation&) = delete;
   void operator=(const vtkDTIIlluminatedLinesRepresentation&) = delete;
 };

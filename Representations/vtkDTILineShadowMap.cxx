@@ -17,8 +17,13 @@
 #include <vtkTextureObject.h>
 #include <vtk_glew.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <sstream>
 
 vtkStandardNewMacro(vtkDTILineShadowMap);
 
@@ -97,6 +102,60 @@ void vtkDTILineShadowMap::WorldToLight(
   }
 }
 
+namespace
+{
+// A "<key> <n> kB" line of a /proc file, in bytes; 0 when absent.
+double ProcBytes(const char* path, const char* key)
+{
+  std::ifstream file(path);
+  std::string line;
+  while (std::getline(file, line))
+  {
+    if (line.compare(0, std::string(key).size(), key) == 0)
+    {
+      std::istringstream fields(line.substr(std::string(key).size()));
+      double kb = 0.0;
+      fields >> kb;
+      return kb * 1024.0;
+    }
+  }
+  return 0.0;
+}
+
+// What the process can still allocate (see SizeThatFits); infinity when nothing is known.
+double MemoryRoom()
+{
+  double room = HUGE_VAL;
+  if (const double available = ProcBytes("/proc/meminfo", "MemAvailable:"))
+  {
+    room = 0.8 * available;
+  }
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+  {
+    const double used = ProcBytes("/proc/self/status", "VmSize:");
+    const double cap = static_cast<double>(limit.rlim_cur);
+    room = std::min(room, 0.8 * std::max(0.0, cap - used));
+  }
+  return room;
+}
+} // namespace
+
+double vtkDTILineShadowMap::BytesFor(int size)
+{
+  return 12.0 * static_cast<double>(size) * static_cast<double>(size);
+}
+
+int vtkDTILineShadowMap::SizeThatFits(int size, int smallest)
+{
+  const double room = MemoryRoom();
+  while (size > smallest && BytesFor(size) > room)
+  {
+    size = std::max(smallest, size / 2);
+  }
+  return size;
+}
+
 bool vtkDTILineShadowMap::Allocate(vtkOpenGLRenderWindow* renWin, int size, std::string& error)
 {
   if (this->IdTexture && this->Size == size && this->IdTexture->GetContext() == renWin)
@@ -122,7 +181,8 @@ bool vtkDTILineShadowMap::Allocate(vtkOpenGLRenderWindow* renWin, int size, std:
   if (!this->IdTexture->Allocate2D(n, n, 2, VTK_UNSIGNED_INT) ||
     !this->DepthTexture->AllocateDepth(n, n, vtkTextureObject::Float32))
   {
-    error = "could not allocate the " + std::to_string(size) + "^2 shadow map textures";
+    error = "could not allocate the " + std::to_string(size) +
+      "^2 shadow map textures (a smaller ShadowMapSize needs less memory)";
     this->IdTexture = nullptr;
     this->DepthTexture = nullptr;
     this->Size = 0;

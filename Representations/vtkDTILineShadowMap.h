@@ -40,6 +40,17 @@ public:
   /// Whether this context can hold a map of `size`^2 texels; if not, `why` says what is missing.
   static bool IsSupported(vtkOpenGLRenderWindow* renWin, int size, std::string& why);
 
+  /// Bytes of the map's textures at `size`^2 texels (two 32-bit ids and a 32-bit depth each).
+  static double BytesFor(int size);
+
+  /**
+   * The largest size <= `size` (halving, not below `smallest`) whose textures fit in the memory
+   * this process can still get (80% of MemAvailable and of the room under RLIMIT_AS: with a
+   * software GL such as Mesa's llvmpipe textures are process memory, and a 16384^2 map is 3 GiB
+   * whatever the data). `size` itself when it fits or when nothing is known (no /proc).
+   */
+  static int SizeThatFits(int size, int smallest);
+
   /**
    * The widest shadow line, in texels. Lines wider than one texel are quads from a geometry
    * stage, so the GL's line width limit does not apply (ParaView's GUI context allows only 1);
