@@ -121,6 +121,8 @@ bool FiberOutput::AppendBlock(
 {
   const vtkIdType before = this->PointCount();
   const double bytesBefore = this->Bytes();
+  if (this->StartBudget < 0.0) // what the execution may allocate in all, before the output
+    this->StartBudget = static_cast<double>(MemoryBudget());
   vtkIdType total = before;
   this->Destination.assign(records.size(), std::numeric_limits<std::size_t>::max());
   for (std::size_t i = 0; i < records.size(); ++i)
@@ -150,7 +152,19 @@ bool FiberOutput::AppendBlock(
   if (total == before)
     return true;
   // The growth of this block (with the columns' x1.5 slack) against the memory left now.
+  // and the whole output against the budget at the start: the budget forced by
+  // DTIFIBERS_MEMORY_LIMIT_MB does not shrink as the output grows, so checking only the growth
+  // let a 200 MiB budget grow a 1.2 GB output.
   const double growth = 1.5 * (this->Bytes() - bytesBefore);
+  if (this->Bytes() > this->StartBudget)
+  {
+    why = "the fibers' output (" + std::to_string(total) + " points so far, " +
+      FormatBytes(this->Bytes()) + ") outgrew the memory budget of " +
+      FormatBytes(this->StartBudget) + " (80% of the free memory or of the address-space "
+      "limit; the environment variable DTIFIBERS_MEMORY_LIMIT_MB changes it); lower "
+      "MaximumLength or the number of seeds";
+    return false;
+  }
   if (!FitsMemoryBudget(growth,
         "The fibers' output (" + std::to_string(total) + " points so far, " +
           FormatBytes(this->Bytes()) + ")",

@@ -119,5 +119,6 @@ private:
   std::vector<double> Lengths;
   std::vector<unsigned char> Reasons;
   std::vector<std::size_t> Destination; ///< per record of the current block: first point
+  double StartBudget = -1.0; ///< MemoryBudget() at the first block (bytes)
 };
 } // namespace dtivtk

@@ -480,11 +480,12 @@ bool vtkDTIFiberTracking::Track(const dti::TensorGrid& grid, const dti::Tracking
       }
     });
     if (outOfMemory)
-      why = "out of memory in the tracking threads after " + std::to_string(first) + " seeds";
+      why = "out of memory in the tracking threads after " + std::to_string(first) + " of " +
+        std::to_string(seedCount) + " seeds";
     if (outOfMemory || !fibers.AppendBlock(first, records, why))
     {
-      vtkErrorMacro("Cannot track fibers: " << why << " of " << seedCount
-                                            << ". The output is left empty.");
+      vtkErrorMacro("Cannot track fibers (" << seedCount << " seeds): " << why
+                                             << ". The output is left empty.");
       return false;
     }
     for (dti::FiberBuffer& buffer : buffers)
