@@ -105,7 +105,9 @@ def track(path, points, **properties):
     """{seed id: fiber points}, {rejection reason: seeds} for the NRRD file and seeds."""
     reader = simple.DTINrrdReader(FileName=path)
     tracking = simple.DTIFiberTracking(Input=reader, SeedSource=seed_source(points),
-                                       OutputPrecision=1, **properties)
+                                       **properties)
+    if "OutputPrecision" in tracking.ListProperties():  # builds before 1fc0777: always double
+        tracking.OutputPrecision = 1
     out = dtitest.fetch(tracking)
     fibers = {}
     if out.GetNumberOfCells():
