@@ -3,6 +3,13 @@
 # matplotlib), builds, and runs one of the benchmarks that the reports in docs/ come from:
 #   ./scripts/benchmark.sh eigen      -> docs/eigen-solver-accuracy.md (table printed) and .png
 #   ./scripts/benchmark.sh tracking   -> docs/tracking-accuracy.md and .png (about 10 minutes)
+#   ./scripts/benchmark.sh filter     -> docs/tracking-accuracy.md headline tables (printed): the
+#                                        DTI Fiber Tracking filter at its defaults against the
+#                                        core and the peers (tracking_filter.py), then tracking,
+#                                        curl and measures filters against their cores
+#                                        (filter_rates.py); DTI_BEFORE_PLUGIN=/path/DTIFibers.so
+#                                        (and DTI_BEFORE_CORE=/path/BenchTracking) add a build
+#                                        to compare with (about 25 minutes)
 #   ./scripts/benchmark.sh curl       -> docs/spiral-curl.md speed table (printed: the filter on
 #                                        three workloads, 2 and 1 threads, then the core)
 #   ./scripts/benchmark.sh curl-sampling -> docs/spiral-curl.md SamplesPerTurn table (printed)
@@ -23,6 +30,15 @@ case "$which" in
     /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/eigen_solver_plot.py" \
       "$DTI_ROOT/docs/eigen-solver-accuracy.png" < "$DTI_BUILD/eigen-solvers.md" ;;
   tracking) /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/tracking_benchmark.py" --build "$DTI_BUILD" "$@" ;;
+  filter)
+    set --  "$@" ${DTI_BEFORE_PLUGIN:+--before "$DTI_BEFORE_PLUGIN"} \
+      ${DTI_BEFORE_CORE:+--before-core "$DTI_BEFORE_CORE"}
+    /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/tracking_filter.py" --build "$DTI_BUILD" "$@"
+    # shellcheck disable=SC2086 # the optional second plugin is two arguments
+    pvpython "$DTI_ROOT/Testing/Benchmarks/filter_rates.py" --plugin "$(dti_plugin)" \
+      ${DTI_BEFORE_PLUGIN:+--plugin "$DTI_BEFORE_PLUGIN"} \
+      --core "$DTI_BUILD/bin/BenchTrackingWorkload" --eigen "$DTI_BUILD/bin/BenchEigenSolvers" \
+      --workload circles-slice --workload helix-slice --workload brain-slice --rounds 3 ;;
   curl)
     fibers="$DTI_BUILD/helix-fibers.bin" # the helix workload's fibers, for the core benchmark
     for workload in "" "--step 1.0" "--fibers helix --dump $fibers"; do
@@ -42,5 +58,5 @@ case "$which" in
     dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/shadow_map_accuracy.py" \
       --plugin "$(dti_plugin)" --plot "$DTI_ROOT/docs/shadow-map-accuracy.png" "$@" ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
-  *) echo "usage: $0 eigen|tracking|curl|curl-sampling|rendering|shadow-map [arguments]" >&2; exit 2 ;;
+  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|rendering|shadow-map [arguments]" >&2; exit 2 ;;
 esac

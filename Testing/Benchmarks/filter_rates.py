@@ -8,7 +8,13 @@ builds are run in interleaved child processes, so that a before/after comparison
 machine's state:
 
   pvpython Testing/Benchmarks/filter_rates.py --plugin build/lib/.../DTIFibers.so \
-      [--plugin /tmp/baseline/DTIFibers.so] [--core build/bin/BenchTrackingWorkload] [--rounds 3]
+      [--plugin /tmp/baseline/DTIFibers.so] [--core build/bin/BenchTrackingWorkload] \
+      [--eigen build/bin/BenchEigenSolvers] [--rounds 3] [--workload brain-slice ...]
+
+--eigen puts the measures' core beside DTI Tensor Measures: BenchEigenSolvers --timing's ns per
+tensor on its random DTI-like set (ClosedForm (guarded), the filter's default solver, plus
+ComputeMeasures), one thread, as tensors/s x the threads (the core's rate had every thread a
+core of its own; the set fits in L2, the filter's volume does not).
 
 Peak memory: each workload runs in its own process; the peak resident size (VmHWM, reset through
 /proc/self/clear_refs just before UpdatePipeline) less the resident size before it, against the
@@ -118,10 +124,22 @@ def core_rate(core, workload, threads):
     return {"seconds": float(row[3]), "points": int(row[4]), "rate": float(row[6])}
 
 
+def eigen_ns(bench):
+    """ns per tensor of the measures' core: ClosedForm (guarded) + ComputeMeasures medians on
+    BenchEigenSolvers' random DTI-like set."""
+    out = subprocess.run([bench, "--timing"], capture_output=True, text=True, check=True).stdout
+    for line in out.splitlines():
+        if line.startswith("| random DTI-like"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            return float(cells[2].split()[0]) + float(cells[5].split()[0])
+    raise RuntimeError("no random DTI-like row in BenchEigenSolvers --timing")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--plugin", action="append", required=True)
     parser.add_argument("--core", help="BenchTrackingWorkload of the build")
+    parser.add_argument("--eigen", help="BenchEigenSolvers of the build (measures' core)")
     parser.add_argument("--workload", action="append")
     parser.add_argument("--what", default="tracking,curl,measures")
     parser.add_argument("--repeat", type=int, default=3)
@@ -150,6 +168,13 @@ def main():
                 c = core_rate(args.core, w, threads)
                 rows.append({"workload": w, "what": "core tracker", "plugin": args.core,
                              "round": rnd, "seconds": c["seconds"], "points": c["points"]})
+            measured = [r for r in rows if r["workload"] == w and r["what"] == "measures"]
+            if args.eigen and measured:
+                ns = eigen_ns(args.eigen)
+                points = measured[-1]["points"]
+                rows.append({"workload": w, "what": "measures core", "plugin": args.eigen,
+                             "round": rnd, "points": points,
+                             "seconds": points * ns * 1e-9 / threads})
     print("\n| workload | what | build | points | seconds (per round) | points/s (per round) "
           "| bytes/point out | peak/out |")
     print("|---|---|---|---|---|---|---|---|")
