@@ -1,6 +1,8 @@
 #include "vtkDTIPhantomSource.h"
 
 #include "DTIPhantom.h"
+#include "vtkDTIArrayMemory.h"
+#include "vtkDTIMemoryBudget.h"
 
 #include <vtkDoubleArray.h>
 #include <vtkImageData.h>
@@ -14,6 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
+#include <string>
 
 vtkStandardNewMacro(vtkDTIPhantomSource);
 
@@ -175,10 +179,33 @@ int vtkDTIPhantomSource::RequestData(
   output->SetOrigin(origin.data());
 
   const vtkIdType nx = this->Dimensions[0], ny = this->Dimensions[1], nz = this->Dimensions[2];
+  // Up to 1e8 voxels are allowed, 7.2 GB of tensors: what cannot fit is refused before it is
+  // allocated, and a failed allocation is an error (VTK's own allocation aborts the process).
+  const double bytes = 72.0 * static_cast<double>(nx * ny * nz);
+  std::string why;
+  if (!dtivtk::FitsMemoryBudget(bytes,
+        "Dimensions " + std::to_string(nx) + " x " + std::to_string(ny) + " x " +
+          std::to_string(nz) + " (9 doubles per voxel)",
+        why))
+  {
+    vtkErrorMacro(<< why << ". Lower Dimensions.");
+    output->Initialize();
+    return 0;
+  }
   vtkNew<vtkDoubleArray> tensors;
   tensors->SetName("Tensors");
   tensors->SetNumberOfComponents(9);
-  tensors->SetNumberOfTuples(nx * ny * nz);
+  try
+  {
+    dtivtk::AllocateTuples(tensors, nx * ny * nz);
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorMacro(<< "Out of memory: Dimensions " << nx << " x " << ny << " x " << nz << " need "
+                  << dtivtk::FormatBytes(bytes) << " of tensors. Lower Dimensions.");
+    output->Initialize();
+    return 0;
+  }
   double* out = tensors->GetPointer(0);
 
   // Slabs of z slices, each filled in parallel: progress and abort between slabs. The result

@@ -40,6 +40,21 @@ def groups_of(cases, size):
     return groups
 
 
+def first_message(record):
+    """' | ' and the first error or warning of a case (the text after VTK's 'In file, line'),
+    shortened, so that the table shows what each case was told."""
+    if not record:
+        return ""
+    if record.get("exception"):
+        return " | " + record["exception"][:110]
+    lines = [line.strip() for line in record.get("log", "").splitlines() if line.strip()]
+    for i, line in enumerate(lines):
+        if line.startswith(("ERROR", "Warning")) and i + 1 < len(lines):
+            text = lines[i + 1].split("): ", 1)[-1]
+            return " | %s %s" % ("E:" if line.startswith("ERROR") else "W:", text[:110])
+    return ""
+
+
 def main():
     start = time.time()
     opts = options()
@@ -61,7 +76,8 @@ def main():
         passed, outcome = hostile_driver.judge(case, record)
         counts.setdefault(case.proxy, [0, 0, 0.0])[0 if passed else 1] += 1
         counts[case.proxy][2] += (record or {}).get("seconds", 0.0)
-        print("%-78s %-6s %s" % (case.name[:78], "ok" if passed else "FAIL", outcome))
+        print("%-78s %-6s %s%s" % (case.name[:78], "ok" if passed else "FAIL", outcome,
+                                    first_message(record)))
         if not passed:
             failed.append((case, record, outcome))
     peak = max([r.get("rss_mb", 0) for r in results.values()] or [0])

@@ -52,6 +52,9 @@ def fiber_cases():
                                                             tensors=np.full(n, 1e-3)),
                                                   Tensors=["POINTS", "Tensors"]),
                           expect="error", words=("component",)))
+    cases.append(Case("DTISpiralCurl.cell tensors", "DTISpiralCurl",
+                      lambda c: curl(c, c.producer(_cell_tensors(c)), Tensors=["CELLS", "CT"]),
+                      expect="error", words=("point", "Cell Data to Point Data")))
     cases.append(Case("DTISpiralCurl.no tensors", "DTISpiralCurl",
                       lambda c: curl(c, c.poly(c.straight(2), tensors=None)),
                       expect="error", words=("tensor",)))
@@ -104,6 +107,14 @@ def property_cases():
                               lambda c, p=prop, v=value: curl(c, c.poly(c.straight(2)),
                                                               **{p: v}), words=(prop,)))
     return cases
+
+
+def _cell_tensors(context):
+    from hostile_context import vtk_array
+    data = context.poly_data(context.straight(2), tensors=None)
+    data.GetCellData().AddArray(vtk_array("CT", np.tile(GOOD, (2, 1))))
+    data.GetCellData().SetActiveTensors("CT")
+    return data
 
 
 def cases():

@@ -103,7 +103,9 @@ def property_cases():
     vectors = {
         "LightDirection": ([0, 0, 0], [NAN, 0, 0], [INF, 1, 1], [1e300, 1e300, 1e300],
                            [1e-300, 0, 0]),
-        "DiffuseColor": ([-1, 2, NAN], [INF, 0, 0]),
+        "DiffuseColor": ([-1, 2, NAN], [INF, 0, 0], [0, 0, 0], [1, 1, 1], [2, -1, 0.5]),
+        "AmbientColor": ([0, 0, 0], [1, 1, 1], [NAN, 0, 0]),
+        "SpecularColor": ([0, 0, 0], [1e300, 1, 1]),
         "Scale": ([0, 0, 0], [NAN, 1, 1], [1e300, 1, 1]),
         "Position": ([NAN, 0, 0], [1e300, 0, 0]),
         "Orientation": ([NAN, 0, 0], [1e300, 0, 0]),

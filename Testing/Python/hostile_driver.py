@@ -16,8 +16,8 @@ exception raised when a property was set) that contains one of `words` and an em
 no error and a finite output (points, image origin / spacing / direction, float arrays); the
 peak memory of the child stays below MEMORY_BOUND_MB (and the growth during the case below the
 case's `max_mb`). expect = "error": an error is required; "flagged": an error or a warning
-with one of the words is required (NaN / Inf parameters, enumerations out of range); "either":
-an error or a defined result.
+with one of the words is required (NaN / Inf parameters); "ok": no error; "quiet": no error
+and no warning (valid input); "either": an error or a defined result.
 """
 import json
 import math
@@ -85,6 +85,23 @@ def _leaves(data):
     return [data]
 
 
+def _zero_length_lines(poly):
+    """Polylines of 2 or more points that are all the same point (a fiber of no length)."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    lines = poly.GetLines()
+    if lines.GetNumberOfCells() == 0 or poly.GetPoints() is None:
+        return 0
+    offsets = vtk_to_numpy(lines.GetOffsetsArray()).astype(np.int64)
+    ids = vtk_to_numpy(lines.GetConnectivityArray()).astype(np.int64)
+    points = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)[ids]
+    count = 0
+    for start, end in zip(offsets[:-1], offsets[1:]):
+        if end - start >= 2 and np.all(points[start:end] == points[start]):
+            count += 1
+    return count
+
+
 def inspect(data, case):
     """Size and finiteness of an output data object (composite: every leaf)."""
     import numpy as np
@@ -107,6 +124,8 @@ def inspect(data, case):
             points = leaf.GetPoints().GetData()
             if points.GetNumberOfTuples() and not np.all(np.isfinite(vtk_to_numpy(points))):
                 info["bad"].append("points")
+        if case.proxy == "DTIFiberTracking" and leaf.IsA("vtkPolyData"):
+            info["zero_length"] = info.get("zero_length", 0) + _zero_length_lines(leaf)
         for attributes in (leaf.GetPointData(), leaf.GetCellData()):
             for i in range(attributes.GetNumberOfArrays()):
                 array = attributes.GetArray(i)
@@ -277,8 +296,12 @@ def judge(case, record):
         return True, "error" if "exception" not in record else "rejected"
     if not record.get("finite", True):
         return False, "non-finite " + ", ".join(record.get("bad", []))
+    if record.get("zero_length"):
+        return False, "%d fibers of zero length" % record["zero_length"]
     if case.expect == "error":
         return False, "missing error"
+    if case.expect == "quiet" and warned:
+        return False, "unexpected warning"
     if case.expect == "flagged" and not (warned and worded):
         return False, "not flagged"
     return True, ("warned" if warned else "defined") + " (%d points)" % record.get("points", 0)
