@@ -19,9 +19,13 @@
 // - Rounding is not negativity: an eigenvalue that is exactly 0 in exact arithmetic (planar or
 //   linear phantoms, rank-deficient fits) comes out of the eigen-solver as +-1e-20 or so. An
 //   eigenvalue counts as negative (nonPositive) only below -EigenvalueZeroTolerance(l), i.e.
-//   more than kEigenvalueZeroUlps ulps of the largest |l_i| below 0 (the solvers' error bound,
-//   measured in Testing/Cxx/TestEigenSystem.cxx, is 8 eps max|l_i|). IsNegativeEigenvalue() is
-//   the one rule, for the measures' TensorStatus and for the tracker alike.
+//   more than kEigenvalueZeroUlps ulps of the largest |l_i| below 0. TestEigenSystem.cxx
+//   measures 8 eps max|l_i| on its samples, but rank-deficient tensors with a small second
+//   eigenvalue reach 164 eps (diag(2.1e-3, 3.1e-6, 0) of a 1024-row Fig. 4(a) phantom gives
+//   l3 = -1.3e-17 = 27 eps; 800000 random diag(a, b, 0) with b / a down to 1e-17, rotated or
+//   not: at most 164 eps), so the tolerance is 512 eps: still 1e-13 relative, far below any
+//   negativity that noise makes (1e-2). IsNegativeEigenvalue() is the one rule, for the
+//   measures' TensorStatus and for the tracker alike.
 // - Zero (or all eigenvalues <= 0): the isotropic limit, FA = RA = cl = cp = 0, cs = 1,
 //   ln_i = 1/3.
 // - Scale invariant: the eigenvalues are divided by the largest before any product, so the
@@ -41,7 +45,7 @@ namespace dti
 {
 /// Eigenvalues within this many ulps (DBL_EPSILON units) of the largest |eigenvalue| around 0
 /// are rounding, not a sign: they count as 0 (see the file comment).
-constexpr double kEigenvalueZeroUlps = 8.0;
+constexpr double kEigenvalueZeroUlps = 512.0;
 
 /// The magnitude below which an eigenvalue of a tensor with eigenvalues `l` counts as 0:
 /// kEigenvalueZeroUlps * DBL_EPSILON * max|l_i| (0 for the zero tensor; never overflows).

@@ -58,6 +58,14 @@ def phantom_cases():
     cases.append(Case("DTIPhantom.Dimensions=1024^3", "DTIPhantom",
                       lambda c: c.phantom(Dimensions=[1024, 1024, 1024]), expect="error",
                       words=("Dimensions",)))
+    # 1024 x 1024 x 95 voxels is under the documented 1e8 but 7 GB of tensors: more than the
+    # child's address space allows, so the memory budget must refuse it.
+    cases.append(Case("DTIPhantom.Dimensions=1024x1024x95 (7 GB)", "DTIPhantom",
+                      lambda c: c.phantom(Dimensions=[1024, 1024, 95]), expect="error",
+                      words=("memory", "GiB", "Dimensions")))
+    cases.append(Case("DTIPhantom.Dimensions=1024x1024x2 brain-like noisy", "DTIPhantom",
+                      lambda c: c.phantom(Pattern=7, Dimensions=[1024, 1024, 2], NoiseLevel=1),
+                      max_mb=1200))
     cases.append(Case("DTIPhantom.Dimensions=1x1x1 brain-like", "DTIPhantom",
                       lambda c: c.phantom(Pattern=7, Dimensions=[1, 1, 1])))
     return cases
@@ -151,6 +159,14 @@ def measures_cases():
                       lambda c: measures(c, c.multiblock([c.image_data(), None,
                                                           c.image_data(dims=(0, 0, 0))])),
                       words=("tensor", "vtkDataSet", "composite")))
+    # Valid phantoms (l3 = 0 exactly) must not warn: with 1024 rows the eigen-solver's l3 came
+    # out as -1.3e-17 next to l1 = 2.1e-3, beyond the old 8-ulp tolerance.
+    for pattern, dims in ((0, [32, 1024, 1]), (2, [1024, 32, 1]), (0, [64, 4096, 1])):
+        cases.append(Case("DTITensorMeasures.Pattern %d %dx%dx%d phantom, no warning"
+                          % ((pattern,) + tuple(dims)), "DTITensorMeasures",
+                          lambda c, p=pattern, d=dims: measures(c, c.phantom(Pattern=p,
+                                                                             Dimensions=d)),
+                          expect="quiet", produced=MEASURES))
     cases.append(Case("DTITensorMeasures.all off", "DTITensorMeasures",
                       lambda c: c.simple.DTITensorMeasures(
                           Input=c.image(), **{k: 0 for k in ALL_ON})))
