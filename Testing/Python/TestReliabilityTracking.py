@@ -218,7 +218,7 @@ check("StepSize is -1e-12" in log and "0.000000" not in log, "StepSize -1e-12 pr
 data, log = tracked(Input=image_source(origin=(1e300, 0.0, 0.0)))
 check(data.GetNumberOfCells() == 0 and "origin" in log and "ERR" in log,
       "origin 1e300: an error about the origin, no fibers of identical points")
-data, log = tracked(Input=image_source(origin=(1e4, 0.0, 0.0)), OutputPrecision=1)
+data, log = tracked(Input=image_source(origin=(1e4, 0.0, 0.0)))
 x = vtk_to_numpy(data.GetPoints().GetData())[:, 0] if data.GetNumberOfPoints() else np.zeros(0)
 check(data.GetNumberOfCells() > 0 and len(np.unique(x)) > 8 and "ERR" not in log,
       "origin 1e4 mm: fibers with distinct points (%d distinct x)" % len(np.unique(x)))
