@@ -275,6 +275,18 @@ int vtkDTINrrdReader::RequestInformation(
   outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
   this->HeaderUsable = false;
   this->SetErrorCode(vtkErrorCode::NoError);
+  if (this->OutputSpace != RAS && this->OutputSpace != FILE_SPACE)
+  {
+    vtkErrorMacro("OutputSpace is " << this->OutputSpace
+                                    << ": expected 0 (RAS) or 1 (File Space).");
+    return 1;
+  }
+  if (this->NonFiniteSamples != REJECT_FILE && this->NonFiniteSamples != REPLACE_WITH_ZERO)
+  {
+    vtkErrorMacro("NonFiniteSamples is " << this->NonFiniteSamples
+                                         << ": expected 0 (Reject File) or 1 (Replace With Zero).");
+    return 1;
+  }
   if (!this->FileName || !*this->FileName)
   {
     vtkErrorMacro("No file name: set FileName to a .nrrd or .nhdr file.");

@@ -64,8 +64,9 @@ public:
   ///@{
   /// The space the output points, vectors and tensors are expressed in. Default RAS. Files
   /// without an anatomical space (scanner-xyz, 3D-right-handed, none) are always kept as they
-  /// are.
-  vtkSetClampMacro(OutputSpace, int, RAS, FILE_SPACE);
+  /// are. Another value is kept as set and refused by the next update with an error (as the
+  /// other proxies' enumerations are), not clamped silently.
+  vtkSetMacro(OutputSpace, int);
   vtkGetMacro(OutputSpace, int);
   ///@}
 
@@ -87,8 +88,8 @@ public:
   ///@{
   /// What a NaN or Inf sample does. Default REJECT_FILE. REPLACE_WITH_ZERO sets every value of
   /// such a voxel (and its Mask) to 0 and adds the point array "NonFiniteSample" (1 there),
-  /// with a warning that counts them.
-  vtkSetClampMacro(NonFiniteSamples, int, REJECT_FILE, REPLACE_WITH_ZERO);
+  /// with a warning that counts them. Another value: an error at the next update.
+  vtkSetMacro(NonFiniteSamples, int);
   vtkGetMacro(NonFiniteSamples, int);
   ///@}
 

@@ -454,6 +454,12 @@ void vtkDTIIlluminatedLinesRepresentation::SetShadowStrength(double strength)
 }
 void vtkDTIIlluminatedLinesRepresentation::SetLightMode(int mode)
 {
+  if (mode != 0 && mode != 1)
+  {
+    vtkWarningMacro(<< "LightMode " << mode
+                    << " is unknown: expected 0 (Follow Camera) or 1 (Fixed in World); using 0.");
+    mode = 0;
+  }
   this->Mapper->SetLightMode(mode);
 }
 void vtkDTIIlluminatedLinesRepresentation::SetLightAzimuth(double degrees)

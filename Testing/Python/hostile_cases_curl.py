@@ -86,7 +86,8 @@ def property_cases():
                        hi if hi is not None else 2 ** 31 - 1, build, integer=integer,
                        words=(prop, "vertices", "memory"))
     cases += sweep("DTISpiralCurl", "AmplitudeMapping", 0, 1,
-                   lambda c, v: curl(c, c.poly(c.straight(2)), AmplitudeMapping=v), integer=True)
+                   lambda c, v: curl(c, c.poly(c.straight(2)), AmplitudeMapping=v), integer=True,
+                   enum=True)
     for i in (0, 1):
         def cp(c, v, i=i):
             value = [0.2, 0.8]

@@ -178,8 +178,35 @@ def file_cases():
         case("line skip 1e9", lambda c: detached(
             c, "lskip", RAW, replace=[("encoding: raw", "encoding: raw\nline skip: 1000000000")]),
             words=w_size + ("skip",)),
+        case("512^3 tensors, a sparse data file of the right size (3.8 GB)",
+             lambda c: detached(c, "sparse", _sparse(c, "sparse.raw", 7 * 4 * 512 ** 3),
+                                replace=[("sizes: 7 4 3 2", "sizes: 7 512 512 512")]),
+             words=("memory", "GiB", "budget")),
+        case("gzip bomb: 256 MB of zeros for 672 bytes of samples",
+             lambda c: detached(c, "bomb", _bomb(), "gzip"), words=w_size + ("gzip",)),
+        case("256^3 tensors claimed, 40 bytes of gzip",
+             lambda c: detached(c, "gzshort", gzip.compress(RAW)[:40], "gzip",
+                                replace=[("sizes: 7 4 3 2", "sizes: 7 256 256 256")]),
+             words=w_size + ("gzip", "memory")),
     ]
     return cases
+
+
+def _sparse(context, name, size):
+    """None after making `name` a sparse file of `size` bytes (no disk used: zeros)."""
+    with open(context.path(name), "wb") as f:
+        f.truncate(size)
+    return None
+
+
+def _bomb():
+    import zlib
+    compressor = zlib.compressobj(1, zlib.DEFLATED, 31)   # gzip container
+    chunk = bytes(1 << 24)
+    data = compressor.compress(RAW)
+    for _ in range(16):
+        data += compressor.compress(chunk)
+    return data + compressor.flush()
 
 
 def value_cases():
@@ -215,9 +242,10 @@ def value_cases():
                               expect="error" if apply else "either",
                               words=("frame", "measurement")))
     cases += sweep("DTINrrdReader", "OutputSpace", 0, 1,
-                   lambda c, v: attached(c, "os%r" % v, OutputSpace=v), integer=True)
+                   lambda c, v: attached(c, "os%r" % v, OutputSpace=v), integer=True, enum=True)
     cases += sweep("DTINrrdReader", "NonFiniteSamples", 0, 1,
-                   lambda c, v: attached(c, "nfs%r" % v, NonFiniteSamples=v), integer=True)
+                   lambda c, v: attached(c, "nfs%r" % v, NonFiniteSamples=v), integer=True,
+                   enum=True)
     cases += sweep("DTINrrdReader", "ApplyMeasurementFrame", 0, 1,
                    lambda c, v: attached(c, "amf%r" % v, ApplyMeasurementFrame=v), integer=True)
     return cases

@@ -99,7 +99,7 @@ def property_cases():
                   if not (prop == "ShadowMapSize" and case.name.endswith("=-2147483648"))]
     for prop, hi in ENUMS:
         cases += sweep("Representation", prop, 0, hi, lambda c, v, p=prop: render(c, **{p: v}),
-                       integer=True)
+                       integer=True, enum=prop == "LightMode")
     vectors = {
         "LightDirection": ([0, 0, 0], [NAN, 0, 0], [INF, 1, 1], [1e300, 1e300, 1e300],
                            [1e-300, 0, 0]),

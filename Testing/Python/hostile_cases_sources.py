@@ -28,7 +28,7 @@ def phantom_cases():
     cases += sweep("DTIPhantom", "NoiseSeed", 0, None,
                    lambda c, v: c.phantom(NoiseLevel=0.1, NoiseSeed=v), integer=True)
     cases += sweep("DTIPhantom", "Pattern", 0, 7, lambda c, v: c.phantom(Pattern=v),
-                   integer=True)
+                   integer=True, enum=True)
     for i in range(3):
         def dims(c, v, i=i):
             d = [8, 8, 4]

@@ -140,7 +140,7 @@ def property_cases():
         cases += [case for case in sweep("DTIFiberTracking", prop, 0, hi,
                                          lambda c, v, p=prop: c.tracked(MaximumLength=20.0,
                                                                         **{p: v}),
-                                         integer=True)]
+                                         integer=True, enum=True)]
     for value in (-1, 2, 7):
         cases.append(Case("DTIFiberTracking.ComputeTensors=%d" % value, "DTIFiberTracking",
                           lambda c, v=value: c.tracked(ComputeTensors=v, ComputeE2=v,

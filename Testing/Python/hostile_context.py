@@ -160,14 +160,18 @@ def sweep_values(lo, hi, integer=False):
     return values
 
 
-def expectation(value, lo, hi):
-    """NaN and Inf must be flagged (an error or a warning); the rest: an error or a result."""
+def expectation(value, lo, hi, enum=False):
+    """NaN and Inf must be flagged (an error or a warning), so must an enumeration's values
+    outside [lo, hi]; the rest: an error or a result."""
     if isinstance(value, float) and not np.isfinite(value):
+        return "flagged"
+    if enum and not lo <= value <= hi:
         return "flagged"
     return "either"
 
 
-def sweep(prefix, prop, lo, hi, build, integer=False, words=None, component=None, **options):
+def sweep(prefix, prop, lo, hi, build, integer=False, words=None, component=None, enum=False,
+          **options):
     """Cases `prefix.prop=value` for every sweep value; build(context, value) makes the proxy.
     For a vector property, `component` is the index that gets the value (build sees it)."""
     from hostile_driver import Case
@@ -176,5 +180,6 @@ def sweep(prefix, prop, lo, hi, build, integer=False, words=None, component=None
         label = "%s.%s%s=%r" % (prefix, prop, "" if component is None else "[%d]" % component,
                                 value)
         cases.append(Case(label, prefix, (lambda context, v=value: build(context, v)),
-                          expect=expectation(value, lo, hi), words=words or (prop,), **options))
+                          expect=expectation(value, lo, hi, enum), words=words or (prop,),
+                          **options))
     return cases
