@@ -238,7 +238,9 @@
           the data's bounding sphere (beyond, edges are as sharp as the view's pixels and the map
           only costs memory and time; docs/rendering.md); memory is 12 bytes per texel. Clamped
           to the GL's maximum texture size; sizes below 256 (0 and negative ones included, which
-          Python and state files can set) become 256, with a warning.
+          Python and state files can set) become 256, with a warning; a map that does not fit
+          in the memory the process can still get (a software GL keeps it in main memory) is
+          halved until it does, with a warning.
         </Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
