@@ -63,11 +63,16 @@ def detached(context, name, data, encoding="raw", replace=(), data_name=None, **
 RAW = samples().tobytes()
 
 
+def case(label, build, expect="error", words=()):
+    return Case("DTINrrdReader." + label, "DTINrrdReader", build, expect=expect, words=words)
+
+
+W_SIZE = ("bytes", "size", "truncated", "read", "short", "data")
+
+
 def file_cases():
-    def case(label, build, expect="error", words=()):
-        return Case("DTINrrdReader." + label, "DTINrrdReader", build, expect=expect,
-                    words=words)
-    w_size = ("bytes", "size", "truncated", "read", "short", "data")
+    """Broken files: data, encodings, names, headers."""
+    w_size = W_SIZE
     cases = [
         case("valid ascii", lambda c: attached(c, "valid"), "ok"),
         case("valid raw detached", lambda c: detached(c, "rawok", RAW), "ok"),
@@ -133,6 +138,14 @@ def file_cases():
         case("9 components 3D-matrix", lambda c: attached(
             c, "matrix9", [("sizes: 7", "sizes: 9"), ("3D-masked-symmetric-matrix", "3D-matrix")],
             values=np.tile(np.eye(3).ravel() * 1e-3, (24, 1))), "ok"),
+    ]
+    return cases
+
+
+def geometry_cases():
+    """Degenerate geometry, odd shapes, odd headers, huge claims."""
+    w_size = W_SIZE
+    cases = [
         case("space directions parallel", lambda c: attached(
             c, "parallel", [("(0,2,0)", "(2,0,0)")]), words=("parallel", "singular", "direction")),
         case("space directions zero", lambda c: attached(
@@ -266,4 +279,4 @@ def _mkdir(context, name):
 
 
 def cases():
-    return file_cases() + value_cases()
+    return file_cases() + geometry_cases() + value_cases()

@@ -53,7 +53,7 @@ class Context:
         array = vtk_array(name, tensors)
         attributes = image.GetCellData() if cell else image.GetPointData()
         attributes.AddArray(array)
-        if active:
+        if active and array.GetNumberOfComponents() in (6, 9):   # VTK refuses other counts
             attributes.SetActiveTensors(name)
         return image
 
