@@ -273,6 +273,16 @@ bool vtkDTIFiberTracking::BuildGrid(
     tensors = image->GetPointData()->GetTensors();
     association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
   }
+  else if (!tensors && image->GetPointData()->GetTensors())
+  {
+    // ParaView's panel may default Tensors to the Seed Source's active tensors when the seed
+    // source has some: the volume's own active tensors are what was meant.
+    tensors = image->GetPointData()->GetTensors();
+    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+    vtkWarningMacro("The tensor volume has no point array '"
+      << selected << "' (Tensors): tracking its active tensors '"
+      << (tensors->GetName() ? tensors->GetName() : "") << "' instead.");
+  }
   std::string why;
   if (!dtivtk::CheckTensorArray(tensors, why))
   {
