@@ -465,14 +465,21 @@ def write_report(rows, peers, check, repeat=5, peer_repeat=3):
 
     # Sections written by other benchmarks (the filter headline of tracking_filter.py and
     # filter_rates.py, between KEPT_BEGIN and KEPT_END) survive a regeneration.
-    kept = ""
+    # So do sections this script does not write (e.g. "Noisy in-vivo tensors"): appended.
+    kept, extra, old = "", "", ""
     try:
         with open(os.path.join(docs, "tracking-accuracy.md")) as f:
             old = f.read()
-        if KEPT_BEGIN in old and KEPT_END in old:
-            kept = old[old.index(KEPT_BEGIN):old.index(KEPT_END) + len(KEPT_END)] + "\n\n"
     except OSError:
         pass
+    if KEPT_BEGIN in old and KEPT_END in old:
+        kept = old[old.index(KEPT_BEGIN):old.index(KEPT_END) + len(KEPT_END)] + "\n\n"
+        old = old.replace(kept.strip(), "")
+    ours_headings = {line for line in REPORT.replace("{kept}", "").splitlines()
+                     if line.startswith("## ")}
+    for section in old.split("\n## ")[1:]:
+        if "## " + section.splitlines()[0] not in ours_headings:
+            extra += "\n## " + section.rstrip("\n") + "\n"
     with open(os.path.join(docs, "tracking-accuracy.md"), "w") as f:
         check_table = "\n".join(
             ["| peer | fibers | mean distance (mm) | max distance (mm) | fibers through their seed |",
@@ -493,7 +500,8 @@ def write_report(rows, peers, check, repeat=5, peer_repeat=3):
                                   adaptive_lines(rows, "ellipse-grid0.25mm") +
                                   adaptive_lines(rows, "ellipse-grid1mm")),
                               tolerance_analytic=tolerance_lines(rows, "ellipse-analytic"),
-                              tolerance_grid=tolerance_lines(rows, "ellipse-grid0.25mm")))
+                              tolerance_grid=tolerance_lines(rows, "ellipse-grid0.25mm")) +
+                extra)
 
 
 if __name__ == "__main__":
