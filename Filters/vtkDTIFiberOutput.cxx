@@ -194,6 +194,19 @@ bool FiberOutput::AppendBlock(
   return true;
 }
 
+bool FiberOutput::ReserveFor(vtkIdType points)
+{
+  const std::size_t n = static_cast<std::size_t>(std::max<vtkIdType>(points, 0));
+  const std::size_t size = static_cast<std::size_t>(this->PointCount());
+  auto reserve = [&](auto& c) {
+    const FiberOutputOptions& o = this->Options;
+    bool ok = c.points.Reserve(3 * n) && (!o.tensors || c.tensors.Reserve(6 * n)) &&
+      (!o.fa || c.fa.Reserve(n)) && (!o.arcLength || c.arc.Reserve(n));
+    return ok && size <= n;
+  };
+  return this->Options.doublePrecision ? reserve(this->Double) : reserve(this->Single);
+}
+
 void FiberOutput::Tensor(vtkIdType i, double t[6]) const
 {
   for (int c = 0; c < 6; ++c)

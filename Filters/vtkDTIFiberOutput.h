@@ -84,6 +84,11 @@ public:
   /// allocation fails; the output is then incomplete and must be dropped.
   bool AppendBlock(vtkIdType first, const std::vector<FiberRecord>& records, std::string& why);
 
+  /// Room for about `points` points in every column (virtual memory: only what is written
+  /// becomes resident), so that the columns seldom grow: each growth may move a column and
+  /// cost it its huge-page alignment. False when the memory is not there (nothing changes).
+  bool ReserveFor(vtkIdType points);
+
   vtkIdType PointCount() const { return this->Offsets.back(); }
   vtkIdType FiberCount() const { return static_cast<vtkIdType>(this->SeedIds.size()); }
   /// Bytes of the output so far (what the budget is checked against).

@@ -98,6 +98,36 @@ void FillGrid(Array* tensors, dti::ComponentOrder order, dti::TensorGrid& grid)
   });
 }
 
+// Double tensors the grid can read where they are: 6 components, or 9 with the matrix exactly
+// symmetric at every voxel (then the values read are bit for bit those a copy would hold:
+// the copy stores (a + a) / 2 = a). NaN compares unequal: such a volume is copied.
+bool IsExactlySymmetric(vtkDoubleArray* tensors)
+{
+  if (tensors->GetNumberOfComponents() == 6)
+    return true;
+  const double* t = tensors->GetPointer(0);
+  std::atomic<bool> symmetric(true);
+  vtkSMPTools::For(0, tensors->GetNumberOfTuples(), [&](vtkIdType begin, vtkIdType end) {
+    bool ok = true;
+    for (vtkIdType v = begin; v < end && ok; ++v)
+    {
+      const double* d = t + 9 * v;
+      ok = d[1] == d[3] && d[2] == d[6] && d[5] == d[7];
+    }
+    if (!ok)
+      symmetric = false;
+  });
+  return symmetric;
+}
+
+void BorrowGrid(vtkDoubleArray* tensors, dti::TensorGrid& grid)
+{
+  grid.BorrowTensors(tensors->GetPointer(0), tensors->GetNumberOfComponents());
+  vtkSMPTools::For(0, tensors->GetNumberOfTuples(), [&](vtkIdType begin, vtkIdType end) {
+    grid.ClassifyVoxels(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
+  });
+}
+
 // The largest number of points one seed can give: both halves at their step and length limits.
 double PointsPerSeedBound(const dti::TrackingParameters& p)
 {
@@ -305,17 +335,21 @@ bool vtkDTIFiberTracking::BuildGrid(
     direction.begin());
   const double* o = image->GetOrigin();
   const double* s = image->GetSpacing();
+  vtkDoubleArray* doubles = vtkDoubleArray::FastDownCast(tensors);
+  const bool borrow = doubles && IsExactlySymmetric(doubles);
   if (!grid.SetGeometry({ { dims[0], dims[1], dims[2] } }, { { o[0], o[1], o[2] } },
-        { { s[0], s[1], s[2] } }, direction, why))
+        { { s[0], s[1], s[2] } }, direction, why, !borrow))
   {
     vtkErrorMacro("Cannot track fibers: " << why << ".");
     return false;
   }
   const dti::ComponentOrder order = dtivtk::TensorOrder(tensors);
-  if (auto* f = vtkFloatArray::FastDownCast(tensors))
+  if (borrow)
+    BorrowGrid(doubles, grid); // no copy: 48 bytes a voxel and a pass over the volume saved
+  else if (auto* f = vtkFloatArray::FastDownCast(tensors))
     FillGrid(f, order, grid);
-  else if (auto* d = vtkDoubleArray::FastDownCast(tensors))
-    FillGrid(d, order, grid);
+  else if (doubles)
+    FillGrid(doubles, order, grid);
   else
     FillGrid(tensors, order, grid);
   if (const std::size_t invalid = grid.FinishValidity())
@@ -497,6 +531,13 @@ bool vtkDTIFiberTracking::Track(const dti::TensorGrid& grid, const dti::Tracking
       vtkErrorMacro("Cannot track fibers (" << seedCount << " seeds): " << why
                                              << ". The output is left empty.");
       return false;
+    }
+    if (first == 0 && last < seedCount)
+    {
+      // The whole output estimated from the first block, 10% over; within the budget.
+      const double estimate = 1.1 * fibers.PointCount() * (static_cast<double>(seedCount) / last);
+      if (estimate * 24.0 < 0.5 * budget)
+        fibers.ReserveFor(static_cast<vtkIdType>(estimate)); // a hint: failure costs nothing
     }
     for (dti::FiberBuffer& buffer : buffers)
       buffer.Clear();

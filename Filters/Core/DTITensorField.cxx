@@ -20,7 +20,8 @@ std::string Text(double x) // %g: 1e-120, not -0.000000
 } // namespace
 
 bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<double, 3>& origin,
-  const std::array<double, 3>& spacing, const std::array<double, 9>& direction, std::string& why)
+  const std::array<double, 3>& spacing, const std::array<double, 9>& direction, std::string& why,
+  bool allocateTensors)
 {
   for (int a = 0; a < 3; ++a)
   {
@@ -81,7 +82,13 @@ bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<do
   }
   this->Stride = { { dims[0] > 1 ? 1u : 0u, dims[1] > 1 ? static_cast<std::size_t>(dims[0]) : 0u,
     dims[2] > 1 ? static_cast<std::size_t>(dims[0]) * dims[1] : 0u } };
-  this->Tensors.assign(6 * count, 0.0);
+  if (allocateTensors)
+    this->Tensors.assign(6 * count, 0.0);
+  else
+    std::vector<double>().swap(this->Tensors);
+  this->Data = this->Tensors.data();
+  this->Width = 6;
+  this->Count = count;
   this->VoxelOk.assign(count, 1);
   this->CellOk.assign(static_cast<std::size_t>(this->CellDims[0]) * this->CellDims[1] *
       this->CellDims[2],
@@ -101,14 +108,20 @@ void TensorGrid::SetTensor(std::size_t voxel, const Tensor& d)
   t[5] = 0.5 * (d(0, 2) + d(2, 0));
 }
 
+void TensorGrid::BorrowTensors(const double* values, int components)
+{
+  std::vector<double>().swap(this->Tensors);
+  this->Data = values;
+  this->Width = components == 9 ? 9 : 6;
+}
+
 void TensorGrid::ClassifyVoxels(std::size_t begin, std::size_t end)
 {
   for (std::size_t v = begin; v < end; ++v)
   {
-    const double* t = this->Tensors.data() + 6 * v;
     bool finite = true;
-    for (int c = 0; c < 6; ++c)
-      finite = finite && std::isfinite(t[c]);
+    for (int k = 0; k < 6; ++k)
+      finite = finite && std::isfinite(this->Component(v, k));
     this->VoxelOk[v] = finite ? 1 : 0;
   }
 }
@@ -144,7 +157,9 @@ void TensorGrid::InterpolatePartial(const Location& at, double t[6]) const
   // left out (0 x NaN would be NaN). Summed in the fast path's order, so that a point whose
   // cell could be either gives the same value up to rounding of the zero terms (exactly: they
   // add 0).
-  const std::size_t stride[3] = { 6 * this->Stride[0], 6 * this->Stride[1], 6 * this->Stride[2] };
+  const std::size_t width = static_cast<std::size_t>(this->Width);
+  const std::size_t stride[3] = { width * this->Stride[0], width * this->Stride[1],
+    width * this->Stride[2] };
   double w[8];
   const double* corner[8];
   for (int c = 0; c < 8; ++c)
@@ -155,9 +170,11 @@ void TensorGrid::InterpolatePartial(const Location& at, double t[6]) const
   }
   for (int c = 0; c < 6; ++c)
   {
+    const int at9 = ComponentOf<9>(c);
+    const int index = this->Width == 9 ? at9 : c;
     double v[8];
     for (int k = 0; k < 8; ++k)
-      v[k] = w[k] > 0.0 ? w[k] * corner[k][c] : 0.0;
+      v[k] = w[k] > 0.0 ? w[k] * corner[k][index] : 0.0;
     t[c] = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
   }
 }

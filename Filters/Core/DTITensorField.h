@@ -54,12 +54,13 @@ public:
   /// Sets the geometry; `direction` is row-major 3x3 (columns are the world directions of the
   /// i, j, k axes). Returns false with a reason when a dimension is < 1, a spacing is zero or
   /// not finite, or the direction matrix is singular or not finite. Allocates the tensors
-  /// (zero), the validity flags (valid) and no mask.
+  /// (zero; not with allocateTensors false, for BorrowTensors), the validity flags (valid) and
+  /// no mask.
   bool SetGeometry(const std::array<int, 3>& dims, const std::array<double, 3>& origin,
     const std::array<double, 3>& spacing, const std::array<double, 9>& direction,
-    std::string& why);
+    std::string& why, bool allocateTensors = true);
 
-  std::size_t VoxelCount() const { return this->Tensors.size() / 6; }
+  std::size_t VoxelCount() const { return this->Count; }
   const std::array<int, 3>& Dimensions() const { return this->Dims; }
   const std::array<double, 3>& Spacing() const { return this->Spacings; }
   std::size_t VoxelId(int i, int j, int k) const
@@ -69,9 +70,20 @@ public:
       (static_cast<std::size_t>(j) + static_cast<std::size_t>(this->Dims[1]) * k);
   }
 
-  /// Six values per voxel, XX YY ZZ XY YZ XZ, in VTK point order (i fastest).
-  double* TensorData() { return this->Tensors.data(); }
+  /// Six values per voxel, XX YY ZZ XY YZ XZ, in VTK point order (i fastest), held by the grid.
   void SetTensor(std::size_t voxel, const Tensor& d);
+
+  /// Instead of a copy: reads the tensors where they are, `components` doubles per voxel in VTK
+  /// point order, 6 (XX YY ZZ XY YZ XZ) or 9 (row-major, exactly symmetric: the caller checks,
+  /// so that the values are bit for bit those SetTensor would store). `values` must outlive the
+  /// grid's use; the grid's own tensors are freed. Saves 48 bytes a voxel and the copy.
+  void BorrowTensors(const double* values, int components);
+  /// The logical component k (XX YY ZZ XY YZ XZ) of voxel v.
+  double Component(std::size_t v, int k) const
+  {
+    return this->Width == 9 ? this->Data[9 * v + ComponentOf<9>(k)]
+                            : this->Data[6 * v + ComponentOf<6>(k)];
+  }
 
   /// Marks the non-finite voxels of [begin, end) (thread-safe for disjoint ranges); then call
   /// FinishValidity once. Voxels start valid, so a grid that is never classified is all valid.
@@ -106,6 +118,14 @@ private:
   void InterpolatePartial(const Location& at, double t[6]) const;
   inline SampleStatus Locate(const Vector3& x, Location& at) const;
   inline void Interpolate(const Location& at, double t[6]) const;
+  template <int W>
+  inline void InterpolateAs(const Location& at, double t[6]) const;
+  /// Where logical component k (XX YY ZZ XY YZ XZ) is among a voxel's W values.
+  template <int W>
+  static constexpr int ComponentOf(int k)
+  {
+    return W == 9 ? (k == 0 ? 0 : k == 1 ? 4 : k == 2 ? 8 : k == 3 ? 1 : k == 4 ? 5 : 2) : k;
+  }
 
   std::array<int, 3> Dims{ { 0, 0, 0 } };
   std::array<double, 3> Spacings{ { 1, 1, 1 } };
@@ -118,7 +138,10 @@ private:
   std::array<double, 3> IndexTop{ { 0, 0, 0 } }; ///< n - 1 (0 along one-voxel axes)
   std::array<int, 3> MaximumBase{ { 0, 0, 0 } }; ///< n - 2 (0 along one-voxel axes)
   std::array<std::size_t, 3> Stride{ { 0, 0, 0 } }; ///< 0 along one-voxel axes
-  std::vector<double> Tensors;
+  std::vector<double> Tensors; ///< the grid's own tensors (6 a voxel), unless borrowed
+  const double* Data = nullptr; ///< the tensors read: Tensors.data() or borrowed values
+  int Width = 6;                ///< doubles a voxel in Data: 6, or 9 when borrowed row-major
+  std::size_t Count = 0;        ///< voxels
   std::vector<unsigned char> VoxelOk;
   std::vector<unsigned char> CellOk;
   std::vector<unsigned char> MaskValues;
@@ -195,7 +218,7 @@ inline SampleStatus TensorGrid::Locate(const Vector3& x, Location& at) const
   {
     return SampleStatus::OutsideMask;
   }
-  at.p = this->Tensors.data() + 6 * this->VoxelId(base[0], base[1], base[2]);
+  at.p = this->Data + static_cast<std::size_t>(this->Width) * this->VoxelId(base[0], base[1], base[2]);
   return SampleStatus::Ok;
 }
 
@@ -206,8 +229,18 @@ inline void TensorGrid::Interpolate(const Location& at, double t[6]) const
     this->InterpolatePartial(at, t);
     return;
   }
+  if (this->Width == 9)
+    this->InterpolateAs<9>(at, t);
+  else
+    this->InterpolateAs<6>(at, t);
+}
+
+template <int W>
+inline void TensorGrid::InterpolateAs(const Location& at, double t[6]) const
+{
+  // Component c of the six (XX YY ZZ XY YZ XZ) is value Of<W>(c) of a voxel's W.
   const double* p = at.p;
-  const std::size_t si = 6 * this->Stride[0], sj = 6 * this->Stride[1], sk = 6 * this->Stride[2];
+  const std::size_t si = W * this->Stride[0], sj = W * this->Stride[1], sk = W * this->Stride[2];
   const double fx = at.f[0], fy = at.f[1], fz = at.f[2];
   const double gx = 1.0 - fx, gy = 1.0 - fy, gz = 1.0 - fz;
   const double w000 = gx * gy * gz, w100 = fx * gy * gz, w010 = gx * fy * gz, w110 = fx * fy * gz;
@@ -220,10 +253,11 @@ inline void TensorGrid::Interpolate(const Location& at, double t[6]) const
   const double* p101 = p + si + sk;
   const double* p011 = p + sj + sk;
   const double* p111 = p + si + sj + sk;
-  for (int c = 0; c < 6; ++c)
+  for (int k = 0; k < 6; ++k)
   {
+    const int c = ComponentOf<W>(k);
     // Summed as a tree: three dependent additions instead of seven on the critical path.
-    t[c] = ((w000 * p000[c] + w100 * p100[c]) + (w010 * p010[c] + w110 * p110[c])) +
+    t[k] = ((w000 * p000[c] + w100 * p100[c]) + (w010 * p010[c] + w110 * p110[c])) +
       ((w001 * p001[c] + w101 * p101[c]) + (w011 * p011[c] + w111 * p111[c]));
   }
 }
