@@ -5,13 +5,9 @@
 //   memory runs out in Debian's build of ParaView, which nothing can catch: a user's unsaved work
 //   is lost with it. Memory from here fails with std::bad_alloc (AllocateTuples) or nullptr
 //   (GrowMemory), which the filters turn into an error message.
-// - Fresh memory is expensive to touch for the first time with 4 KiB pages (0.4 GB/s on the
-//   2-core VM of docs/, against 5-10 GB/s with 2 MiB pages: Testing/Benchmarks/first_touch.c),
-//   and outputs are the one large block of fresh memory a filter writes.
-// On Linux each block is an anonymous mapping of its own, advised to use transparent huge pages
-// and grown with mremap (the kernel moves page tables: nothing is copied, where realloc on
-// glibc's heap copies); its length is kept in a header page before the values, for FreeMemory,
-// which VTK calls as the array's free function. Elsewhere: malloc, realloc and free.
+// - Fresh memory is expensive to touch for the first time with 4 KiB pages, and outputs are the
+//   one large block of fresh memory a filter writes: the blocks are those of the core's
+//   DTIMemory.h (huge pages, grown without a copy); FreeMemory is the VTK array's free function.
 #pragma once
 
 #include <vtkType.h>

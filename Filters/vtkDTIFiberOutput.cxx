@@ -243,7 +243,7 @@ void SetLines(vtkPolyData* output, const std::vector<vtkIdType>& offsets)
   std::transform(offsets.begin(), offsets.end(), o->GetPointer(0),
     [](vtkIdType v) { return static_cast<Id>(v); });
   const vtkIdType n = offsets.back();
-  c->SetNumberOfTuples(n);
+  AllocateTuples(c, n); // huge pages; std::bad_alloc instead of VTK's abort
   Id* ids = c->GetPointer(0);
   vtkSMPTools::For(0, n, [ids](vtkIdType b, vtkIdType e) {
     for (vtkIdType i = b; i < e; ++i)

@@ -479,14 +479,15 @@ bool vtkDTIFiberTracking::Track(const dti::TensorGrid& grid, const dti::Tracking
   if (!this->CheckReach(grid, p))
     return false;
   const vtkIdType seedCount = seeds.Size();
-  // Blocks: about 1/64 of the seeds each (progress, abort), so that the threads' buffers (one
+  // Blocks: about 1/64 of the seeds each, at least 128 (progress, abort; fewer thread starts
+  // on small work), so that the threads' buffers (one
   // block in double precision, up to 88 bytes a point) stay a few percent of the output and
   // warm in cache from block to block; at most 16384 seeds, and small enough that a block's
   // worst case fits an eighth of the memory budget.
   const double perSeed = PointsPerSeedBound(p) * 88.0;
   const double budget = static_cast<double>(dtivtk::MemoryBudget());
   const vtkIdType blockSize = std::max<vtkIdType>(16,
-    std::min<vtkIdType>(std::min<vtkIdType>(16384, std::max<vtkIdType>(64, (seedCount + 63) / 64)),
+    std::min<vtkIdType>(std::min<vtkIdType>(16384, std::max<vtkIdType>(128, (seedCount + 63) / 64)),
       static_cast<vtkIdType>(std::min(1e9, budget / 8 / perSeed))));
   const double worst = perSeed / 88.0 * static_cast<double>(seedCount) * 24.0;
   if (worst > budget)

@@ -82,11 +82,20 @@ bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<do
   }
   this->Stride = { { dims[0] > 1 ? 1u : 0u, dims[1] > 1 ? static_cast<std::size_t>(dims[0]) : 0u,
     dims[2] > 1 ? static_cast<std::size_t>(dims[0]) * dims[1] : 0u } };
+  this->Tensors.reset();
   if (allocateTensors)
-    this->Tensors.assign(6 * count, 0.0);
-  else
-    std::vector<double>().swap(this->Tensors);
-  this->Data = this->Tensors.data();
+  {
+    this->Tensors.reset(static_cast<double*>(GrowMemory(nullptr, 6 * count * sizeof(double))));
+    if (!this->Tensors)
+    {
+      why = "no memory for the " + std::to_string(count) + " voxels' tensors";
+      return false;
+    }
+#ifndef __linux__
+    std::fill_n(this->Tensors.get(), 6 * count, 0.0); // zero, as on Linux
+#endif
+  }
+  this->Data = this->Tensors.get();
   this->Width = 6;
   this->Count = count;
   this->VoxelOk.assign(count, 1);
@@ -99,7 +108,7 @@ bool TensorGrid::SetGeometry(const std::array<int, 3>& dims, const std::array<do
 
 void TensorGrid::SetTensor(std::size_t voxel, const Tensor& d)
 {
-  double* t = this->Tensors.data() + 6 * voxel;
+  double* t = this->Tensors.get() + 6 * voxel;
   t[0] = d(0, 0);
   t[1] = d(1, 1);
   t[2] = d(2, 2);
@@ -110,7 +119,7 @@ void TensorGrid::SetTensor(std::size_t voxel, const Tensor& d)
 
 void TensorGrid::BorrowTensors(const double* values, int components)
 {
-  std::vector<double>().swap(this->Tensors);
+  this->Tensors.reset();
   this->Data = values;
   this->Width = components == 9 ? 9 : 6;
 }

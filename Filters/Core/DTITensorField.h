@@ -26,6 +26,7 @@
 // Mask: optional byte per voxel; a point is outside the mask when its nearest voxel is 0.
 #pragma once
 
+#include "DTIMemory.h"
 #include "DTITensor.h"
 
 #include <Eigen/Core>
@@ -35,6 +36,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -138,7 +140,10 @@ private:
   std::array<double, 3> IndexTop{ { 0, 0, 0 } }; ///< n - 1 (0 along one-voxel axes)
   std::array<int, 3> MaximumBase{ { 0, 0, 0 } }; ///< n - 2 (0 along one-voxel axes)
   std::array<std::size_t, 3> Stride{ { 0, 0, 0 } }; ///< 0 along one-voxel axes
-  std::vector<double> Tensors; ///< the grid's own tensors (6 a voxel), unless borrowed
+  /// The grid's own tensors (6 a voxel), unless borrowed: a DTIMemory block (huge pages, zero
+  /// until written; measured: a std::vector's zeroing and 4 KiB first touches took ~20 ms of a
+  /// 40 ms helix run).
+  std::unique_ptr<double, MemoryDeleter> Tensors;
   const double* Data = nullptr; ///< the tensors read: Tensors.data() or borrowed values
   int Width = 6;                ///< doubles a voxel in Data: 6, or 9 when borrowed row-major
   std::size_t Count = 0;        ///< voxels
