@@ -16,6 +16,8 @@
 #include "DTITensorField.h"
 #include "DTITracker.h"
 
+#include "TrackingTestFields.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -43,17 +45,8 @@ int main(int argc, char** argv)
     if (!std::strcmp(argv[i], "--repeat"))
       repeat = std::max(1, std::atoi(argv[i + 1]));
 
-  dti::TensorGrid grid;
-  std::string why;
-  grid.SetGeometry(p.dimensions, dti::phantom::Origin(p), p.spacing,
-    { { 1, 0, 0, 0, 1, 0, 0, 0, 1 } }, why);
+  const dti::TensorGrid grid = dtitest::GridOf(p); // as the filter's phantom, every voxel
   const auto& n = p.dimensions;
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i)
-        grid.SetTensor(grid.VoxelId(i, j, k), dti::phantom::VoxelTensor(p, i, j, k));
-  grid.ClassifyVoxels(0, grid.VoxelCount());
-  grid.FinishValidity();
 
   std::vector<dti::Vector3> seeds;
   const int k0 = (n[2] - 1) / 2;
