@@ -9,11 +9,11 @@ vtk_module_add_module(DTIFibers::Filters
   HEADERS
     vtkDTIParallel.h
   PRIVATE_HEADERS
+    vtkDTIMemoryBudget.h
     vtkDTINrrdReaderConvert.h
   SOURCES vtkDTISpiralCurlChecks.cxx
   PRIVATE_CLASSES
     vtkDTITensorArrays
-    vtkDTIMemoryBudget
     vtkDTIArrayMemory
     vtkDTIFiberOutput
     vtkDTINrrdReaderChecks)

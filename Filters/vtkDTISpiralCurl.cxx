@@ -86,7 +86,6 @@ vtkSmartPointer<vtkPolyData> Skeleton(vtkPolyData* input, const std::vector<vtkI
   std::copy(offsets.begin(), offsets.end(), cellOffsets->GetPointer(0));
   vtkNew<vtkIdTypeArray> connectivity;
   AllocateTuples(connectivity, total);
-  AdviseHugePages(connectivity);
   vtkIdType* connectivityIds = connectivity->GetPointer(0);
   dtivtk::curl::GuardedFor(0, total, 0, [&](vtkIdType begin, vtkIdType end) {
     for (vtkIdType k = begin; k < end; ++k)
@@ -378,7 +377,6 @@ int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
   vtkNew<vtkDoubleArray> coordinates;
   coordinates->SetNumberOfComponents(3);
   AllocateTuples(coordinates, total);
-  AdviseHugePages(coordinates);
   vtkNew<vtkPoints> outPoints;
   outPoints->SetData(coordinates);
   Output out;
@@ -389,8 +387,7 @@ int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
     displacementArray->SetName(kDisplacement);
     displacementArray->SetNumberOfComponents(3);
     AllocateTuples(displacementArray, total);
-    AdviseHugePages(displacementArray);
-    out.displacement = displacementArray->GetPointer(0);
+      out.displacement = displacementArray->GetPointer(0);
   }
   vtkSmartPointer<vtkPolyData> skeleton; // the output's lines and carried point arrays
   if (!hit)

@@ -78,11 +78,13 @@ struct TupleReader
 
 using dtivtk::AllocateTuples; // vtkDTIArrayMemory.h: catchable, huge pages
 
-// Asks the kernel to back the 2 MiB-aligned interior of a fresh, not yet touched buffer with
-// transparent huge pages (Linux, THP in "madvise" or "always" mode; a no-op elsewhere). The
-// first touch of new memory is the largest single cost of a first execution on a VM (one page
-// fault per 4 KiB: ~200 MB of analysis and output per million curl vertices); huge pages make
-// that one fault per 2 MiB. Nothing changes in the data; failures are harmless and ignored.
+// For the analysis cache (made with new[]; output arrays come from AllocateTuples, whose
+// DTIMemory blocks are advised already): asks the kernel to back the 2 MiB-aligned interior of
+// a fresh, not yet touched buffer with transparent huge pages (Linux, THP in "madvise" or
+// "always" mode; a no-op elsewhere). The first touch of new memory is the largest single cost
+// of a first execution on a VM (one page fault per 4 KiB: ~200 MB of analysis and output per
+// million curl vertices); huge pages make that one fault per 2 MiB. Nothing changes in the
+// data; failures are harmless and ignored.
 inline void AdviseHugePages(void* data, std::size_t bytes)
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -97,16 +99,6 @@ inline void AdviseHugePages(void* data, std::size_t bytes)
   (void)data;
   (void)bytes;
 #endif
-}
-
-inline void AdviseHugePages(vtkAbstractArray* array)
-{
-  if (array->GetArrayType() == vtkAbstractArray::AoSDataArrayTemplate &&
-    array->GetNumberOfValues() > 0)
-  {
-    AdviseHugePages(array->GetVoidPointer(0),
-      static_cast<std::size_t>(array->GetNumberOfValues()) * array->GetDataTypeSize());
-  }
 }
 
 // Carries one numeric AOS point array over the curl vertices of one fiber: vertex k of the fiber
@@ -212,7 +204,6 @@ inline std::vector<Carried> CarriedArrays(vtkPointData* inPD, vtkIdType total, b
       k.carry = CarryFunctionOf(k.in, k.out);
       if (k.carry)
       {
-        AdviseHugePages(k.out);
         k.inPointer = k.in->GetVoidPointer(0);
         k.outPointer = k.out->GetVoidPointer(0);
       }

@@ -40,3 +40,5 @@ vtk_module_add_module(DTIFibers::Representations
     ${shader_sources}
   PRIVATE_HEADERS
     ${shader_headers})
+# The memory budget (Filters/Core/DTIMemoryBudget.h) that the shadow map shares with the filters.
+vtk_module_link(DTIFibers::Representations PRIVATE DTICore)

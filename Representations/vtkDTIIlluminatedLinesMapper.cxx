@@ -254,7 +254,15 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
     }
     size = maxSize;
   }
-  const int fits = vtkDTILineShadowMap::SizeThatFits(size, 256);
+  // Checked when the requested size changes, not at every redraw: reading /proc each frame
+  // would be wasted, and the map's own textures, once allocated, would make a size that fitted
+  // look too big at the next frame.
+  if (this->FittedRequest != size)
+  {
+    this->FittedRequest = size;
+    this->FittedSize = vtkDTILineShadowMap::SizeThatFits(size, 256);
+  }
+  const int fits = this->FittedSize;
   if (fits < size)
   {
     if (this->WarnedMemorySize != size)

@@ -165,6 +165,8 @@ private:
   int ShadowMapRenderCount = 0;
   int WarnedSize = 0;
   int WarnedMemorySize = 0; // the ShadowMapSize last reduced to fit the memory, with a warning
+  int FittedRequest = 0;    // the size last checked against the memory budget ...
+  int FittedSize = 0;       // ... and what fitted
   /// Whether the clamp to vtkDTILineShadowMap::MaximumLineWidth was reported.
   bool WarnedLineWidth = false;
 };

@@ -17,13 +17,11 @@
 #include <vtkTextureObject.h>
 #include <vtk_glew.h>
 
-#include <sys/resource.h>
+#include "DTIMemoryBudget.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
-#include <sstream>
 
 vtkStandardNewMacro(vtkDTILineShadowMap);
 
@@ -102,45 +100,6 @@ void vtkDTILineShadowMap::WorldToLight(
   }
 }
 
-namespace
-{
-// A "<key> <n> kB" line of a /proc file, in bytes; 0 when absent.
-double ProcBytes(const char* path, const char* key)
-{
-  std::ifstream file(path);
-  std::string line;
-  while (std::getline(file, line))
-  {
-    if (line.compare(0, std::string(key).size(), key) == 0)
-    {
-      std::istringstream fields(line.substr(std::string(key).size()));
-      double kb = 0.0;
-      fields >> kb;
-      return kb * 1024.0;
-    }
-  }
-  return 0.0;
-}
-
-// What the process can still allocate (see SizeThatFits); infinity when nothing is known.
-double MemoryRoom()
-{
-  double room = HUGE_VAL;
-  if (const double available = ProcBytes("/proc/meminfo", "MemAvailable:"))
-  {
-    room = 0.8 * available;
-  }
-  rlimit limit{};
-  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
-  {
-    const double used = ProcBytes("/proc/self/status", "VmSize:");
-    const double cap = static_cast<double>(limit.rlim_cur);
-    room = std::min(room, 0.8 * std::max(0.0, cap - used));
-  }
-  return room;
-}
-} // namespace
-
 double vtkDTILineShadowMap::BytesFor(int size)
 {
   return 12.0 * static_cast<double>(size) * static_cast<double>(size);
@@ -148,7 +107,9 @@ double vtkDTILineShadowMap::BytesFor(int size)
 
 int vtkDTILineShadowMap::SizeThatFits(int size, int smallest)
 {
-  const double room = MemoryRoom();
+  // The plugin's one memory budget (MemAvailable, RLIMIT_AS, DTIFIBERS_MEMORY_LIMIT_MB): with a
+  // software GL such as llvmpipe textures are process memory.
+  const double room = static_cast<double>(dti::MemoryBudget());
   while (size > smallest && BytesFor(size) > room)
   {
     size = std::max(smallest, size / 2);

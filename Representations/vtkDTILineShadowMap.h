@@ -45,9 +45,9 @@ public:
 
   /**
    * The largest size <= `size` (halving, not below `smallest`) whose textures fit in the memory
-   * this process can still get (80% of MemAvailable and of the room under RLIMIT_AS: with a
-   * software GL such as Mesa's llvmpipe textures are process memory, and a 16384^2 map is 3 GiB
-   * whatever the data). `size` itself when it fits or when nothing is known (no /proc).
+   * this process can still get (dti::MemoryBudget, DTIMemoryBudget.h: with a software GL such as
+   * Mesa's llvmpipe textures are process memory, and a 16384^2 map is 3 GiB whatever the
+   * data). `size` itself when it fits or when nothing is known (no /proc).
    */
   static int SizeThatFits(int size, int smallest);
 

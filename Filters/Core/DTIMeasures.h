@@ -24,8 +24,9 @@
 //   eigenvalue reach 164 eps (diag(2.1e-3, 3.1e-6, 0) of a 1024-row Fig. 4(a) phantom gives
 //   l3 = -1.3e-17 = 27 eps; 800000 random diag(a, b, 0) with b / a down to 1e-17, rotated or
 //   not: at most 164 eps), so the tolerance is 512 eps: still 1e-13 relative, far below any
-//   negativity that noise makes (1e-2). IsNegativeEigenvalue() is the one rule, for the
-//   measures' TensorStatus and for the tracker alike.
+//   negativity that noise makes (1e-2). IsNegativeEigenvalue() is the measures' rule
+//   (TensorStatus); the tracker tests against its user tolerance (NegativeEigenvalueTolerance,
+//   0.01 of the largest by default), floored at this same kEigenvalueZeroUlps.
 // - Zero (or all eigenvalues <= 0): the isotropic limit, FA = RA = cl = cp = 0, cs = 1,
 //   ln_i = 1/3.
 // - Scale invariant: the eigenvalues are divided by the largest before any product, so the

@@ -2,10 +2,13 @@
 // fields of DTITensorField.h.
 #include "DTITracker.h"
 
+#include "DTIMeasures.h"
+
 #include "DTIPrincipalDirection.h"
 #include "DTITensorField.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 namespace dti
@@ -114,6 +117,10 @@ Tracker<Field>::Tracker(const Field& field, const TrackingParameters& parameters
   : F(field)
   , P(parameters)
 {
+  // The measures' rule for rounding (DTIMeasures.h) is the floor of the user's tolerance: an
+  // eigenvalue of -1e-20 next to 1e-3 is a zero, not an invalid tensor, even at tolerance 0.
+  this->P.negativeTolerance =
+    std::max(parameters.negativeTolerance, kEigenvalueZeroUlps * DBL_EPSILON);
   const double angle = std::min(std::max(parameters.maximumAngle, 0.0), 90.0);
   this->CosMaximumAngle = angle >= 90.0 ? -1.0 : std::cos(angle * (3.14159265358979323846 / 180.0));
 }

@@ -438,6 +438,34 @@ TEST(TrackingStopping, InvalidVoxelOfZeroWeightIsLeftOut)
   }
 }
 
+TEST(TrackingStopping, RoundingIsNotNegativityEvenAtToleranceZero)
+{
+  // NegativeEigenvalueTolerance 0 is floored at the measures' rounding bound (DTIMeasures.h):
+  // l3 = -1e-19 next to l1 = 1.7e-3 (6e-17 relative, a solver's rounding of 0) is tracked
+  // through; l3 = -1e-9 (6e-7 relative) is invalid.
+  for (const double l3 : { -1e-19, -1e-9 })
+  {
+    const dti::TensorGrid g = SmallGrid({ { 21, 3, 3 } }, [l3](int, int, int) {
+      Tensor d = Tensor::Zero();
+      d.diagonal() << 1.7e-3, 0.3e-3, l3;
+      return d;
+    });
+    dti::TrackingParameters tp = Params(Integrator::RungeKutta4, 0.3);
+    tp.negativeTolerance = 0.0;
+    dti::FiberBuffer b;
+    const dti::FiberResult r = TrackOne(g, tp, Vector3(8, 1, 1), b);
+    if (l3 > -1e-12)
+    {
+      ASSERT_TRUE(r.kept) << dti::TerminationName(r.rejection);
+      EXPECT_EQ(r.endReason, Termination::LeftVolume);
+    }
+    else
+    {
+      EXPECT_EQ(r.rejection, Termination::InvalidTensor);
+    }
+  }
+}
+
 TEST(TrackingStopping, TensorScaleDoesNotMatter)
 {
   const dti::phantom::Parameters p = CircleParameters({ { 32, 32, 3 } });

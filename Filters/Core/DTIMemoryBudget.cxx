@@ -1,4 +1,4 @@
-#include "vtkDTIMemoryBudget.h"
+#include "DTIMemoryBudget.h"
 
 #include <sys/resource.h>
 
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace dtivtk
+namespace dti
 {
 namespace
 {
@@ -90,4 +90,4 @@ bool FitsMemoryBudget(double bytes, const std::string& what, std::string& why)
     "environment variable DTIFIBERS_MEMORY_LIMIT_MB to change the budget)";
   return false;
 }
-} // namespace dtivtk
+} // namespace dti
