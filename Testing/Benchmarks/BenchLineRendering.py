@@ -27,8 +27,8 @@ parser.add_argument("--viewport", default="1024x768")
 parser.add_argument("--map", type=int, default=4096)
 parser.add_argument("--map-sweep", default="1024,2048,4096")
 parser.add_argument("--repeat", type=int, default=3)
-parser.add_argument("--modes", default="flat,lit,follow,fixed",
-                    help="which of flat, lit, follow, fixed to time")
+parser.add_argument("--modes", default="surface,flat,lit,follow,fixed",
+                    help="which of surface (ParaView's Surface), flat, lit, follow, fixed to time")
 parser.add_argument("--markdown", default="")
 args, _ = parser.parse_known_args()
 simple.LoadPlugin(args.plugin, remote=False, ns=vars(simple))
@@ -77,6 +77,8 @@ def orbit(view, display, frames):
 
 
 MODES = [
+    # What a user would otherwise use: ParaView's own Surface representation of the same lines.
+    ("ParaView Surface", dict(Representation="Surface")),
     ("flat", dict(LineLighting=0, EnableShadows=0)),
     ("lit", dict(LineLighting=1, EnableShadows=0)),
     ("lit + shadows, light follows camera", dict(LineLighting=1, EnableShadows=1,
@@ -86,7 +88,7 @@ MODES = [
                                                  LightDirection=[1, 1, 2])),
 ]
 
-MODE_KEYS = dict(zip([name for name, _ in MODES], ["flat", "lit", "follow", "fixed"]))
+MODE_KEYS = dict(zip([name for name, _ in MODES], ["surface", "flat", "lit", "follow", "fixed"]))
 rows = []
 view = simple.CreateView("RenderView")
 view.ViewSize = [width, height]
@@ -106,15 +108,18 @@ for segments in (int(s) for s in args.segments.split(",")):
     for name, settings in MODES:
         if MODE_KEYS[name] not in args.modes.split(","):
             continue
+        display.SetRepresentationType(settings.get("Representation",
+                                                   "Illuminated Shadowed Lines"))
         for key, value in settings.items():
-            setattr(display, key, value)
+            if key != "Representation":
+                setattr(display, key, value)
         samples, maps = [], 0
         for _ in range(args.repeat):
             times, drawn = orbit(view, display, args.frames)
             samples += times
             maps += drawn
         median = statistics.median(samples)
-        rows.append((fibers * 100, name, args.map if settings["EnableShadows"] else 0,
+        rows.append((fibers * 100, name, args.map if settings.get("EnableShadows") else 0,
                      median, maps / args.repeat))
         print("%8d segments  %-38s map %5s  %8.1f ms  %7.2f fps  maps/orbit %.0f" % (
             fibers * 100, name, rows[-1][2] or "-", 1e3 * median, 1 / median, maps / args.repeat),
@@ -126,6 +131,7 @@ for segments in (int(s) for s in args.segments.split(",")):
 
 # Cost of the redrawn shadow map per map size (largest dataset, camera-following light).
 display = last[0]
+display.SetRepresentationType("Illuminated Shadowed Lines")
 display.LineLighting, display.EnableShadows, display.LightMode = 1, 1, "Follow Camera"
 sweep = []
 for size in (int(s) for s in args.map_sweep.split(",") if s and s != "none"):
