@@ -26,48 +26,6 @@
 
 namespace dtivtk
 {
-template <class T>
-Column<T>::~Column()
-{
-  FreeMemory(this->Values);
-}
-
-template <class T>
-bool Column<T>::Reserve(std::size_t n)
-{
-  if (n <= this->Capacity)
-    return true;
-  const std::size_t grown = std::max<std::size_t>({ n, this->Capacity + this->Capacity / 2, 1024 });
-  void* values = GrowMemory(this->Values, grown * sizeof(T));
-  if (!values)
-    return false;
-  this->Values = static_cast<T*>(values);
-  this->Capacity = grown;
-  return true;
-}
-
-template <class T>
-T* Column<T>::Release()
-{
-  T* values = this->Values;
-  if (values && this->Count < this->Capacity && this->Count > 0)
-  {
-    // Shrinking in place never fails; keep the larger block if it does.
-    if (void* shrunk = GrowMemory(values, this->Count * sizeof(T)))
-      values = static_cast<T*>(shrunk);
-  }
-  if (this->Count == 0)
-  {
-    FreeMemory(values);
-    values = nullptr;
-  }
-  this->Values = nullptr;
-  this->Count = this->Capacity = 0;
-  return values;
-}
-
-template class Column<float>;
-template class Column<double>;
 
 FiberOutput::FiberOutput(const FiberOutputOptions& options)
   : Options(options)

@@ -14,6 +14,7 @@
 // Default output (points + FA + connectivity): 20 bytes a point, plus 30 bytes a fiber.
 #pragma once
 
+#include "DTIColumn.h"
 #include "DTITracker.h"
 
 #include <vtkType.h>
@@ -34,29 +35,7 @@ struct FiberRecord
   const dti::FiberBuffer* buffer = nullptr;
 };
 
-/// A growable buffer of T that can be handed to a VTK array without a copy.
-template <class T>
-class Column
-{
-public:
-  Column() = default;
-  Column(const Column&) = delete;
-  Column& operator=(const Column&) = delete;
-  ~Column();
-  /// Grows the capacity to at least n values (x1.5 steps); false when memory is exhausted.
-  bool Reserve(std::size_t n);
-  void Resize(std::size_t n) { this->Count = n; } ///< within the capacity
-  T* Data() { return this->Values; }
-  const T* Data() const { return this->Values; }
-  std::size_t Size() const { return this->Count; }
-  /// Gives the values away (shrunk to size); the column is empty afterwards. Free them with
-  /// dtivtk::FreeMemory.
-  T* Release();
-
-private:
-  T* Values = nullptr;
-  std::size_t Count = 0, Capacity = 0;
-};
+using dti::Column; ///< DTIColumn.h: the memory a VTK array adopts without a copy
 
 struct FiberOutputOptions
 {
