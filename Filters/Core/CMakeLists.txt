@@ -2,12 +2,14 @@
 # its own by Testing/Cxx. Every DTI*.cxx here belongs to it. Static and position-independent so
 # that it links into the plugin's module.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# zlib (Debian zlib1g-dev): gzip-compressed NIfTI (.nii.gz) and deflated .trx zip entries.
+find_package(ZLIB REQUIRED)
 
 file(GLOB core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/DTI*.cxx")
 list(SORT core_sources)
 add_library(DTICore STATIC ${core_sources})
 target_include_directories(DTICore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(DTICore PUBLIC Eigen3::Eigen)
+target_link_libraries(DTICore PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB)
 target_compile_features(DTICore PUBLIC cxx_std_17)
 set_target_properties(DTICore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
