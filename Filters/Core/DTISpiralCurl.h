@@ -174,7 +174,8 @@ struct FiberOutput
 void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tensors,
   std::int64_t n, Workspace& workspace, Analysis* analysis, Source* source);
 
-/// sin and cos of x[0..n) (errors below ~1 ulp, measured in TestSpiralCurlWarmFrame.cxx), for
+/// sin and cos of x[0..n) (errors below 3 ulp, and below 1e-18 absolute next to the zeros of
+/// sin and cos: TestSpiralCurlWarmFrame.cxx, SinCosWithinThreeUlpAwayFromZeros), for
 /// |x| <= kSinCosLimit; several times faster than std::sin and std::cos and vectorizable
 /// (SynthesizeFiber uses it, and std::sin / std::cos for fibers with larger angles).
 constexpr double kSinCosLimit = 1e5;

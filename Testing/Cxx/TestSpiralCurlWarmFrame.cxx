@@ -431,7 +431,13 @@ TEST(SpiralCurlWarmFrame, StepBuildsAgree)
 
 // The vectorizable sin / cos of SynthesizeFiber (DTISpiralCurl.h): within ~1 ulp of the exact
 // values over [-kSinCosLimit, kSinCosLimit], near multiples of pi/2 too (absolute error there).
-TEST(SpiralCurlWarmFrame, SinCosWithinAnUlp)
+// The reduction carries pi/2 in three parts (about 118 bits), so that the reduced argument of an x
+// next to a zero of sin or cos (x = k pi/2 + r, r as small as 1e-15 for |x| <= kSinCosLimit) keeps
+// an absolute error near 1e-31 but not all its relative bits: there the value is held to an
+// absolute bound (what the curl's offsets, amplitude x sin, feel), elsewhere to 3 ulp. (The
+// reduced argument is rounded once before the kernels, whose own error is below 1 ulp: 2.3 ulp
+// measured. fdlibm's tail argument would buy the last ulp at the cost of the curl's bits.)
+TEST(SpiralCurlWarmFrame, SinCosWithinThreeUlpAwayFromZeros)
 {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> uniform(-curl::kSinCosLimit, curl::kSinCosLimit);
@@ -445,15 +451,36 @@ TEST(SpiralCurlWarmFrame, SinCosWithinAnUlp)
     x.push_back(v);
   std::vector<double> s(x.size()), c(x.size());
   curl::SinCos(x.data(), static_cast<std::int64_t>(x.size()), s.data(), c.data());
-  double worst = 0.0;
+  // Error in units in the last place of the exact value (its double's ulp).
+  auto ulps = [](double computed, long double exact) {
+    const double rounded = static_cast<double>(exact);
+    const double ulp = std::nextafter(std::abs(rounded), HUGE_VAL) - std::abs(rounded);
+    return static_cast<double>(std::abs(static_cast<long double>(computed) - exact) / ulp);
+  };
+  constexpr double kNearZero = 1.0 / 1024; // |value| below: absolute bound
+  double worstUlps = 0.0, worstAbsolute = 0.0;
+  std::size_t at = 0, nearZero = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
   {
-    const long double xs = std::sin(static_cast<long double>(x[i]));
-    const long double xc = std::cos(static_cast<long double>(x[i]));
-    worst = std::max(worst, static_cast<double>(std::abs(s[i] - xs)));
-    worst = std::max(worst, static_cast<double>(std::abs(c[i] - xc)));
+    const long double exact[2] = { std::sin(static_cast<long double>(x[i])),
+      std::cos(static_cast<long double>(x[i])) };
+    const double computed[2] = { s[i], c[i] };
+    for (int j = 0; j < 2; ++j)
+    {
+      if (std::abs(exact[j]) < kNearZero)
+      {
+        ++nearZero;
+        worstAbsolute = std::max(worstAbsolute,
+          static_cast<double>(std::abs(static_cast<long double>(computed[j]) - exact[j])));
+      }
+      else if (ulps(computed[j], exact[j]) > worstUlps)
+        worstUlps = ulps(computed[j], exact[j]), at = i;
+    }
   }
-  std::printf("SinCos: worst absolute error %.2e (%.2f eps) over %zu arguments\n", worst,
-    worst / DBL_EPSILON, x.size());
-  EXPECT_LT(worst, 1.5 * DBL_EPSILON);
+  std::printf("SinCos: worst %.3f ulp (at x = %.17g) over %zu arguments; worst absolute error "
+              "%.2e over the %zu values below %g\n",
+    worstUlps, x[at], x.size(), worstAbsolute, nearZero, kNearZero);
+  EXPECT_LT(worstUlps, 3.0);
+  EXPECT_GT(nearZero, 100u); // the arguments next to k pi/2 were there
+  EXPECT_LT(worstAbsolute, 1e-18);
 }

@@ -30,6 +30,8 @@ struct Seen
 {
   bool reason[256] = {};
   long rejected = 0;
+  long kept = 0; ///< seeds whose fiber was kept (and so compared point by point)
+  long points = 0; ///< points of the kept fibers
 };
 
 template <class Field>
@@ -50,6 +52,8 @@ void ExpectHalvesIndependent(const Field& field, dti::TrackingParameters p, cons
     seen->reason[static_cast<int>(rb.startReason)] = true;
     seen->reason[static_cast<int>(rb.endReason)] = true;
     seen->rejected += rb.rejectedSteps;
+    seen->kept += rb.kept ? 1 : 0;
+    seen->points += rb.kept ? static_cast<long>(both.PointCount()) : 0;
   }
   // A half alone may be only the seed (then it gives no fiber): it stands for 1 point.
   const std::size_t nb = r1.kept ? back.PointCount() : 1, nf = r2.kept ? front.PointCount() : 1;
@@ -129,6 +133,8 @@ TEST(TrackingTogether, BothHalvesEqualEachHalfAlone)
         << "method " << int(m) << " never ended on " << dti::TerminationName(t);
     if (m == Integrator::RungeKutta45)
       EXPECT_GT(seen.rejected, 0);
+    // Half the seeds or more give fibers, so that the checks compared points (not only "not kept").
+    EXPECT_GE(seen.kept, 30) << "method " << int(m);
   }
 }
 
@@ -141,7 +147,12 @@ TEST(TrackingTogether, AnalyticFieldToo)
     p.integrator = m;
     p.maximumLength = 30.0;
     p.tolerance = 1e-6;
-    ExpectHalvesIndependent(field, p, Vector3(6.0, 1.0, 0.0), "analytic");
+    Seen seen;
+    ExpectHalvesIndependent(field, p, Vector3(6.0, 1.0, 0.0), "analytic", &seen);
+    // The seed lies on a circle of the bundle: its fiber is kept and long (30 mm), so the
+    // halves were compared point by point, not skipped.
+    EXPECT_EQ(seen.kept, 1) << "method " << int(m);
+    EXPECT_GT(seen.points, 20) << "method " << int(m);
   }
 }
 

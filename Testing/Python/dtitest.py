@@ -75,13 +75,24 @@ def point_coordinates(image):
 
 
 def check_close(name, actual, expected, tolerance):
-    """Asserts max |actual - expected| <= tolerance and says by how much it failed."""
+    """Asserts max |actual - expected| <= tolerance and says by how much it failed. Fails on an
+    empty `actual` (nothing compared is not a pass) and where `expected` does not broadcast to
+    `actual` value for value (a scalar, or a row for every row, is fine; more or fewer values
+    than `actual` is not)."""
     actual = np.asarray(actual, dtype=float)
     expected = np.asarray(expected, dtype=float)
-    error = np.max(np.abs(actual - expected)) if actual.size else 0.0
+    if actual.size == 0:
+        raise AssertionError("%s: nothing to compare (empty array)" % name)
+    try:
+        same = np.broadcast(actual, expected).size == actual.size
+    except ValueError:
+        same = False
+    if not same:
+        raise AssertionError("%s: shape %s, expected %s" % (name, actual.shape, expected.shape))
     if not np.all(np.isfinite(actual)):
         raise AssertionError("%s: non-finite values" % name)
-    if error > tolerance:
+    error = np.max(np.abs(actual - expected))
+    if not error <= tolerance:
         raise AssertionError("%s: max error %.3g exceeds %.3g" % (name, error, tolerance))
     print("ok  %-50s max error %.2e (tolerance %.1e)" % (name, error, tolerance))
 
