@@ -1,0 +1,520 @@
+// DTITck.cxx: MRtrix3 track files (.tck) and track scalar files (.tsf), read and written.
+//
+// Both are a text header ("mrtrix tracks" / "mrtrix track scalars", then "key: value" lines
+// that may repeat, then "END") and a float32 body at the byte offset of "file: . OFFSET":
+// xyz triplets in RAS mm (.tck) or one value a vertex (.tsf); a NaN ends a streamline, an Inf
+// ends the file. The body is read once, from the mapping into the output column, which is
+// reserved from the file's size (never from a count in the header).
+#include "DTITractogram.h"
+
+#include "DTIMappedFile.h"
+#include "DTITractogramBytes.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+
+namespace dti
+{
+namespace
+{
+using namespace tractbytes;
+
+constexpr const char* kTracksMagic = "mrtrix tracks";
+constexpr const char* kScalarsMagic = "mrtrix track scalars";
+// Triplets between two looks at the progress callback (12 MiB of body).
+constexpr std::size_t kProgressStride = std::size_t(1) << 20;
+
+std::string Trim(const std::string& s)
+{
+  const std::size_t begin = s.find_first_not_of(" \t\r");
+  if (begin == std::string::npos)
+    return "";
+  const std::size_t end = s.find_last_not_of(" \t\r");
+  return s.substr(begin, end - begin + 1);
+}
+
+// The value as numbers when it is nothing but finite numbers separated by blanks or commas
+// ("0.5", "0000000100", "1,2,3"); empty otherwise (text such as "file: . 345").
+std::vector<double> NumbersOf(const std::string& value)
+{
+  std::vector<double> numbers;
+  const char* p = value.c_str();
+  while (*p)
+  {
+    while (*p == ' ' || *p == '\t' || *p == ',')
+      ++p;
+    if (!*p)
+      break;
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p || !std::isfinite(v) || (*end && *end != ' ' && *end != '\t' && *end != ','))
+      return {};
+    numbers.push_back(v);
+    p = end;
+  }
+  return numbers;
+}
+
+struct MrtrixHeader
+{
+  bool swap = false;          ///< the body's byte order is not the host's
+  std::size_t dataOffset = 0; ///< first byte of the body
+  std::vector<TractHeaderEntry> entries;
+  long long count = -1; ///< the "count" key, -1 when absent
+};
+
+// Reads the header up to END; on failure `error` names the file and the line.
+bool ParseMrtrixHeader(const unsigned char* data, std::size_t size, const std::string& name,
+  const char* magic, MrtrixHeader& header, std::string& error)
+{
+  const char* text = reinterpret_cast<const char*>(data);
+  std::size_t at = 0, line = 0;
+  bool ended = false, haveType = false, haveFile = false;
+  while (at < size && !ended)
+  {
+    const void* newline = std::memchr(text + at, '\n', size - at);
+    if (!newline)
+      break; // no END before the end of the file
+    const std::size_t next = static_cast<const char*>(newline) - text;
+    const std::string content = Trim(std::string(text + at, next - at));
+    at = next + 1;
+    ++line;
+    if (line == 1)
+    {
+      if (content != magic)
+      {
+        error = name + ": the first line is not '" + magic + "' (not an MRtrix3 " +
+          (std::string(magic) == kTracksMagic ? ".tck" : ".tsf") + " file)";
+        return false;
+      }
+      continue;
+    }
+    if (content == "END")
+    {
+      ended = true;
+      break;
+    }
+    if (content.empty())
+      continue;
+    const std::size_t colon = content.find(':');
+    if (colon == std::string::npos)
+    {
+      error = name + ": header line " + std::to_string(line) + " ('" + content.substr(0, 60) +
+        "') is not 'key: value'";
+      return false;
+    }
+    TractHeaderEntry entry;
+    entry.key = Trim(content.substr(0, colon));
+    entry.text = Trim(content.substr(colon + 1));
+    if (entry.key == "datatype")
+    {
+      if (entry.text != "Float32LE" && entry.text != "Float32BE")
+      {
+        error = name + ": datatype is '" + entry.text + "', expected Float32LE or Float32BE";
+        return false;
+      }
+      header.swap = (entry.text == "Float32LE") != HostIsLittleEndian();
+      haveType = true;
+    }
+    else if (entry.key == "file")
+    {
+      std::istringstream in(entry.text);
+      std::string dot;
+      unsigned long long offset = 0;
+      if (!(in >> dot >> offset) || dot != ".")
+      {
+        error = name + ": 'file: " + entry.text +
+          "' is not supported, expected 'file: . OFFSET' (the data in the same file)";
+        return false;
+      }
+      header.dataOffset = offset > size ? size + 1 : static_cast<std::size_t>(offset);
+      haveFile = true;
+    }
+    else
+    {
+      entry.numbers = NumbersOf(entry.text);
+      if (entry.key == "count" && entry.numbers.size() == 1 && entry.numbers[0] >= 0)
+        header.count = static_cast<long long>(std::min(entry.numbers[0], 9e18));
+    }
+    header.entries.push_back(std::move(entry));
+  }
+  if (!ended)
+  {
+    error = name + (line == 0 ? ": empty file, expected an MRtrix3 header"
+                              : ": the header has no END line (truncated file?)");
+    return false;
+  }
+  if (!haveType || !haveFile)
+  {
+    error = name + ": the header lacks '" + (haveType ? "file: . OFFSET" : "datatype") + "'";
+    return false;
+  }
+  if (header.dataOffset < at || header.dataOffset > size)
+  {
+    error = name + ": the data offset " + std::to_string(header.dataOffset) +
+      (header.dataOffset > size ? " is past the end of the file (" + std::to_string(size) +
+            " bytes)"
+                                : " is inside the header (which ends at byte " +
+            std::to_string(at) + ")");
+    return false;
+  }
+  return true;
+}
+
+// "x.tck: vertex 12 (byte 4096)": where a body value is, for errors.
+std::string Where(const std::string& name, std::size_t value, std::size_t byte)
+{
+  return name + ": value " + std::to_string(value) + " (byte " + std::to_string(byte) + ")";
+}
+
+// Reads the triplets of a .tck body into `out`; false with `error` on a bad triplet, a missing
+// end marker or when aborted.
+bool ParseTckBody(const unsigned char* body, std::size_t bytes, std::size_t offset,
+  const std::string& name, bool swap, Tractogram& out, std::string& error,
+  const TractReadOptions& options)
+{
+  const std::size_t triplets = bytes / 12;
+  if (!out.positions.bytes.ReserveExactly(triplets * 12) || !out.offsets.Push(0))
+  {
+    error = name + ": not enough memory for " + std::to_string(triplets) + " vertices";
+    return false;
+  }
+  std::uint32_t* values = reinterpret_cast<std::uint32_t*>(out.positions.bytes.Data());
+  std::uint64_t vertices = 0;
+  bool ended = false;
+  for (std::size_t i = 0; i < triplets; ++i)
+  {
+    const unsigned char* p = body + 12 * i;
+    const std::uint32_t x = Load32(p, swap), y = Load32(p + 4, swap), z = Load32(p + 8, swap);
+    if (!NonFiniteBits(x) && !NonFiniteBits(y) && !NonFiniteBits(z))
+    {
+      std::uint32_t* v = values + 3 * vertices++;
+      v[0] = x;
+      v[1] = y;
+      v[2] = z;
+    }
+    else if (NaNBits(x) && NaNBits(y) && NaNBits(z))
+    {
+      if (!out.offsets.Push(vertices))
+      {
+        error = name + ": not enough memory for the streamline offsets";
+        return false;
+      }
+    }
+    else if (InfBits(x) && InfBits(y) && InfBits(z))
+    {
+      ended = true;
+      break;
+    }
+    else
+    {
+      error = Where(name, i, offset + 12 * i) +
+        ": a triplet that mixes finite, NaN and Inf coordinates (expected a vertex, a NaN "
+        "triplet ending a streamline or an Inf triplet ending the file)";
+      return false;
+    }
+    if ((i + 1) % kProgressStride == 0 && !Continue(options, double(i) / double(triplets)))
+    {
+      error = "aborted";
+      return false;
+    }
+  }
+  if (!ended)
+  {
+    error = name + ": the data end at byte " + std::to_string(offset + bytes) +
+      " without the Inf triplet that ends a .tck file (truncated file?)";
+    return false;
+  }
+  if (vertices > out.offsets[out.offsets.Size() - 1])
+  {
+    Warn(options, name + ": the last streamline (" +
+        std::to_string(vertices - out.offsets[out.offsets.Size() - 1]) +
+        " vertices) has no NaN triplet before the end of the file; kept");
+    if (!out.offsets.Push(vertices))
+    {
+      error = name + ": not enough memory for the streamline offsets";
+      return false;
+    }
+  }
+  out.positions.bytes.Resize(static_cast<std::size_t>(vertices) * 12);
+  return true;
+}
+} // namespace
+
+bool ParseTck(const unsigned char* data, std::size_t size, const std::string& name,
+  Tractogram& out, std::string& error, const TractReadOptions& options)
+{
+  out = Tractogram();
+  MrtrixHeader header;
+  if (!ParseMrtrixHeader(data, size, name, kTracksMagic, header, error))
+    return false;
+  const std::size_t bytes = size - header.dataOffset;
+  // Points at most the body's size; offsets at most one a vertex (a NaN triplet each).
+  const double needed = double(bytes) +
+    8.0 * (header.count >= 0 ? std::min<double>(double(header.count) + 1, bytes / 12.0 + 1) : 1);
+  if (!FitsLimit(options, needed, name, error))
+    return false;
+  out.positions.name = "Points";
+  out.positions.components = 3;
+  out.positions.type = TractValueType::Float32;
+  if (!ParseTckBody(data + header.dataOffset, bytes, header.dataOffset, name, header.swap, out,
+        error, options))
+  {
+    out = Tractogram();
+    return false;
+  }
+  if (header.count >= 0 && static_cast<std::size_t>(header.count) != out.Streamlines())
+  {
+    Warn(options, name + ": the header's count is " + std::to_string(header.count) +
+        " but the file holds " + std::to_string(out.Streamlines()) + " streamlines");
+  }
+  out.header = std::move(header.entries);
+  Continue(options, 1.0);
+  return true;
+}
+
+bool ReadTck(const std::string& path, Tractogram& out, std::string& error,
+  const TractReadOptions& options)
+{
+  MappedFile file;
+  if (!file.Open(path, error))
+    return false;
+  return ParseTck(file.Data(), file.Size(), path, out, error, options);
+}
+
+bool ParseTsf(const unsigned char* data, std::size_t size, const std::string& name,
+  const Tractogram& fibers, TractArray& out, std::string& error, const TractReadOptions& options)
+{
+  out = TractArray();
+  MrtrixHeader header;
+  if (!ParseMrtrixHeader(data, size, name, kScalarsMagic, header, error))
+    return false;
+  const std::size_t vertices = fibers.Vertices(), streamlines = fibers.Streamlines();
+  const unsigned char* body = data + header.dataOffset;
+  const std::size_t count = (size - header.dataOffset) / 4;
+  // Exactly the tractogram's vertices: a longer body is refused below, before it is copied.
+  if (!FitsLimit(options, 4.0 * vertices, name, error) || !out.bytes.ReserveExactly(4 * vertices))
+  {
+    if (error.empty())
+      error = name + ": not enough memory for " + std::to_string(vertices) + " values";
+    return false;
+  }
+  std::uint32_t* values = reinterpret_cast<std::uint32_t*>(out.bytes.Data());
+  std::size_t streamline = 0, written = 0;
+  bool ended = false;
+  for (std::size_t i = 0; i < count && !ended; ++i)
+  {
+    const std::uint32_t v = Load32(body + 4 * i, header.swap);
+    if (!NonFiniteBits(v))
+    {
+      if (streamline >= streamlines || written >= fibers.offsets[streamline + 1])
+      {
+        error = Where(name, i, header.dataOffset + 4 * i) + ": more values than the " +
+          (streamline >= streamlines ? std::to_string(streamlines) + " streamlines"
+                                     : std::to_string(fibers.offsets[streamline + 1] -
+                                         fibers.offsets[streamline]) +
+                 " vertices of streamline " + std::to_string(streamline)) +
+          " of the tractogram (a .tsf of another .tck?)";
+        return false;
+      }
+      values[written++] = v;
+      continue;
+    }
+    if (InfBits(v))
+    {
+      ended = true;
+      continue;
+    }
+    // NaN: the end of a streamline, which must have had all its values.
+    if (streamline >= streamlines || written != fibers.offsets[streamline + 1])
+    {
+      error = Where(name, i, header.dataOffset + 4 * i) + ": streamline " +
+        std::to_string(streamline) + " ends after " +
+        std::to_string(streamline < streamlines ? written - fibers.offsets[streamline] : 0) +
+        " values, the tractogram has " +
+        (streamline < streamlines ? std::to_string(fibers.offsets[streamline + 1] -
+                                      fibers.offsets[streamline]) +
+              " vertices there"
+                                  : "only " + std::to_string(streamlines) + " streamlines") +
+        " (a .tsf of another .tck?)";
+      return false;
+    }
+    ++streamline;
+  }
+  if (!ended)
+  {
+    error = name + ": the values end without the Inf that ends a .tsf file (truncated file?)";
+    return false;
+  }
+  if (streamline != streamlines)
+  {
+    error = name + ": " + std::to_string(streamline) + " streamlines of values, the tractogram has " +
+      std::to_string(streamlines) + " (a .tsf of another .tck?)";
+    return false;
+  }
+  out.components = 1;
+  out.type = TractValueType::Float32;
+  out.bytes.Resize(4 * written);
+  return true;
+}
+
+bool ReadTsf(const std::string& path, const Tractogram& fibers, TractArray& out,
+  std::string& error, const TractReadOptions& options)
+{
+  MappedFile file;
+  if (!file.Open(path, error))
+    return false;
+  return ParseTsf(file.Data(), file.Size(), path, fibers, out, error, options);
+}
+
+namespace
+{
+// The header text of a .tck/.tsf with `in`'s own keys (but the ones this writer sets), the
+// count, Float32LE and the data offset, which counts its own digits.
+std::string MrtrixHeaderText(const char* magic, const Tractogram& in, bool withCount)
+{
+  std::string keys = std::string(magic) + "\n";
+  for (const TractHeaderEntry& entry : in.header)
+  {
+    if (entry.key.empty() || entry.key == "datatype" || entry.key == "file" ||
+      entry.key == "count" || entry.key == "END")
+      continue;
+    std::string value = entry.text;
+    for (char& c : value)
+      if (c == '\n' || c == '\r')
+        c = ' ';
+    std::string key = entry.key;
+    for (char& c : key)
+      if (c == '\n' || c == '\r' || c == ':')
+        c = '_';
+    keys += key + ": " + value + "\n";
+  }
+  if (withCount)
+    keys += "count: " + std::to_string(in.Streamlines()) + "\n";
+  keys += "datatype: Float32LE\n";
+  std::size_t offset = keys.size() + 16;
+  for (;;)
+  {
+    const std::string text = keys + "file: . " + std::to_string(offset) + "\nEND\n";
+    if (text.size() == offset)
+      return text;
+    offset = text.size();
+  }
+}
+
+// Appends float32 values (LE) through a 1 MiB buffer.
+class FloatSink
+{
+public:
+  explicit FloatSink(OutputFile& file) : File(file) { this->Buffer.reserve(kValues); }
+  bool Put(float value)
+  {
+    this->Buffer.push_back(FloatToBits(value));
+    return this->Buffer.size() < kValues || this->Flush();
+  }
+  bool Flush()
+  {
+    if (!HostIsLittleEndian())
+      for (std::uint32_t& v : this->Buffer)
+        v = Swap32(v);
+    const bool ok = this->File.Write(this->Buffer.data(), 4 * this->Buffer.size());
+    this->Buffer.clear();
+    return ok;
+  }
+
+private:
+  static constexpr std::size_t kValues = 1 << 18;
+  OutputFile& File;
+  std::vector<std::uint32_t> Buffer;
+};
+
+} // namespace
+
+bool WriteTck(const std::string& path, const Tractogram& in, std::string& error,
+  const TractWriteOptions&)
+{
+  if (in.positions.components != 3 ||
+    (in.positions.type != TractValueType::Float32 && in.positions.type != TractValueType::Float64))
+  {
+    error = "cannot write " + path + ": the points must be float32 or float64 triplets";
+    return false;
+  }
+  if (!CheckOffsets(in, path, error))
+    return false;
+  const std::size_t values = 3 * in.Vertices();
+  for (std::size_t i = 0; i < values; ++i)
+  {
+    const float v = static_cast<float>(ValueAt(in.positions, i));
+    if (!std::isfinite(v))
+    {
+      error = "cannot write " + path + ": vertex " + std::to_string(i / 3) +
+        " is not finite (in float32), and .tck uses NaN and Inf as separators";
+      return false;
+    }
+  }
+  OutputFile file;
+  if (!file.Open(path, error))
+    return false;
+  file.Write(MrtrixHeaderText(kTracksMagic, in, true));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const bool direct = in.positions.type == TractValueType::Float32 && HostIsLittleEndian();
+  FloatSink sink(file);
+  for (std::size_t s = 0; s < in.Streamlines(); ++s)
+  {
+    const std::size_t begin = in.offsets[s], end = in.offsets[s + 1];
+    if (direct)
+    {
+      sink.Flush();
+      file.Write(in.positions.bytes.Data() + 12 * begin, 12 * (end - begin));
+    }
+    else
+    {
+      for (std::size_t i = 3 * begin; i < 3 * end; ++i)
+        sink.Put(static_cast<float>(ValueAt(in.positions, i)));
+    }
+    sink.Put(nan), sink.Put(nan), sink.Put(nan);
+  }
+  sink.Put(inf), sink.Put(inf), sink.Put(inf);
+  sink.Flush();
+  return file.Close(error);
+}
+
+bool WriteTsf(
+  const std::string& path, const Tractogram& in, const TractArray& values, std::string& error)
+{
+  if (values.components != 1 || values.Tuples() != in.Vertices())
+  {
+    error = "cannot write " + path + ": '" + values.name + "' has " +
+      std::to_string(values.components) + " components and " + std::to_string(values.Tuples()) +
+      " tuples, a .tsf holds one value for each of the " + std::to_string(in.Vertices()) +
+      " vertices";
+    return false;
+  }
+  if (!CheckOffsets(in, path, error))
+    return false;
+  for (std::size_t i = 0; i < in.Vertices(); ++i)
+    if (!std::isfinite(static_cast<float>(ValueAt(values, i))))
+    {
+      error = "cannot write " + path + ": value " + std::to_string(i) + " of '" + values.name +
+        "' is not finite (in float32), and .tsf uses NaN and Inf as separators";
+      return false;
+    }
+  OutputFile file;
+  if (!file.Open(path, error))
+    return false;
+  file.Write(MrtrixHeaderText(kScalarsMagic, in, true));
+  FloatSink sink(file);
+  for (std::size_t s = 0; s < in.Streamlines(); ++s)
+  {
+    for (std::size_t i = in.offsets[s]; i < in.offsets[s + 1]; ++i)
+      sink.Put(static_cast<float>(ValueAt(values, i)));
+    sink.Put(std::numeric_limits<float>::quiet_NaN());
+  }
+  sink.Put(std::numeric_limits<float>::infinity());
+  sink.Flush();
+  return file.Close(error);
+}
+} // namespace dti
