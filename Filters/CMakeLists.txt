@@ -5,6 +5,7 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTITensorMeasures
     vtkDTIFiberTracking
     vtkDTINrrdReader
+    vtkDTINiftiReader
     vtkDTISpiralCurl
   HEADERS
     vtkDTIParallel.h

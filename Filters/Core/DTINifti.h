@@ -11,6 +11,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -134,6 +136,20 @@ public:
     return this->Scaled ? raw * this->Slope + this->Inter : raw;
   }
   bool HasScaling() const { return this->Scaled; }
+  /// Value `component` of `voxel` as stored, in the C++ type T of the file's datatype
+  /// (exact for 64-bit integers, which a double would round).
+  template <class T>
+  T RawAs(std::uint64_t voxel, std::uint64_t component) const
+  {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, this->Values + (component * this->VoxelCount + voxel) * sizeof(T), sizeof(T));
+    if (this->Info.swapped)
+      for (std::size_t i = 0; i < sizeof(T) / 2; ++i)
+        std::swap(b[i], b[sizeof(T) - 1 - i]);
+    T value;
+    std::memcpy(&value, b, sizeof(T));
+    return value;
+  }
   /// The value bytes themselves (file byte order).
   const unsigned char* Data() const { return this->Values; }
 

@@ -1,0 +1,557 @@
+#include "vtkDTINiftiReader.h"
+
+#include "DTINifti.h"
+#include "DTINiftiTensors.h"
+#include "vtkDTIMemoryBudget.h"
+#include "vtkDTINrrdReaderConvert.h" // ForBlocks, NonFiniteCounter, AllocateTuples
+#include "vtkDTITensorArrays.h"
+
+#include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkStringArray.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <memory>
+#include <new>
+#include <sstream>
+#include <type_traits>
+
+vtkStandardNewMacro(vtkDTINiftiReader);
+
+namespace nii = dti::nifti;
+
+namespace
+{
+using dtivtk::nrrdio::ForBlocks;
+using dtivtk::nrrdio::NonFiniteCounter;
+
+// Everything decided from the header, before the values are read.
+struct Plan
+{
+  nii::Header header;
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  nii::MatrixSource source = nii::MatrixSource::PixDim;
+  std::string matrixWarning;
+  nii::LayoutChoice choice;
+  nii::EigenSetPaths eigen;
+  Eigen::Matrix3d valueRotation = Eigen::Matrix3d::Identity(); ///< D_out = Q D Q^T
+  double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 }, direction[9] = { 0 };
+  int dims[3] = { 1, 1, 1 };
+  std::uint64_t voxels = 0, perVoxel = 0;
+  bool compressed = false;
+
+  bool IsTensor() const { return this->choice.layout != nii::Layout::NotTensor; }
+};
+
+bool MakePlan(const std::string& path, int layout, int frame, bool ras, Plan& plan,
+  std::string& error)
+{
+  plan = Plan();
+  nii::Image image;
+  if (!image.OpenHeader(path, error) ||
+    !nii::VoxelToWorld(image.GetHeader(), plan.matrix, plan.source, plan.matrixWarning, error) ||
+    !nii::ChooseLayout(image.GetHeader(), path, static_cast<nii::Layout>(layout),
+      static_cast<nii::Frame>(frame), plan.choice, error))
+  {
+    return false;
+  }
+  plan.header = image.GetHeader();
+  plan.compressed = image.IsCompressed();
+  plan.voxels = image.Voxels();
+  plan.perVoxel = image.ValuesPerVoxel();
+  if (plan.choice.layout == nii::Layout::EigenSet && !nii::FindEigenSet(path, plan.eigen, error))
+  {
+    return false;
+  }
+  const Eigen::Matrix3d a = plan.matrix.topLeftCorner<3, 3>();
+  Eigen::Matrix3d direction = Eigen::Matrix3d::Identity();
+  for (int i = 0; i < 3; ++i)
+  {
+    plan.dims[i] = static_cast<int>(plan.header.dim[i + 1]);
+    plan.spacing[i] = a.col(i).norm();
+    if (ras)
+    {
+      plan.origin[i] = plan.matrix(i, 3);
+      direction.col(i) = a.col(i) / plan.spacing[i];
+    }
+  }
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      plan.direction[3 * r + c] = direction(r, c);
+  plan.valueRotation = nii::FrameToWorld(plan.choice.frame, a);
+  if (!ras)
+  {
+    plan.valueRotation = nii::PolarRotation(a).transpose() * plan.valueRotation;
+  }
+  return true;
+}
+
+std::string Describe(const Plan& plan)
+{
+  std::ostringstream text;
+  text << "Layout: " << nii::InfoOf(plan.choice.layout).name;
+  if (plan.IsTensor())
+    text << "; frame: " << nii::FrameName(plan.choice.frame);
+  text << "; matrix: " << nii::MatrixSourceName(plan.source) << ". " << plan.choice.reason;
+  return text.str();
+}
+
+// The sibling files of a dtifit set, each checked against the _V1 file's grid and matrix.
+bool OpenEigenSet(const Plan& plan, double budget, std::unique_ptr<nii::Image> (&v)[3],
+  std::unique_ptr<nii::Image> (&l)[3], std::string& error)
+{
+  for (int k = 0; k < 6; ++k)
+  {
+    const std::string& path = k < 3 ? plan.eigen.v[k] : plan.eigen.l[k - 3];
+    std::unique_ptr<nii::Image>& image = k < 3 ? v[k] : l[k - 3];
+    if (path.empty())
+      continue;
+    image = std::make_unique<nii::Image>();
+    Eigen::Matrix4d m;
+    nii::MatrixSource source;
+    std::string warning;
+    if (!image->ReadValues(path, budget, error) ||
+      !nii::VoxelToWorld(image->GetHeader(), m, source, warning, error))
+    {
+      error = "'" + path + "': " + error;
+      return false;
+    }
+    const std::uint64_t want = k < 3 ? 3 : 1;
+    const double scale = plan.matrix.topLeftCorner<3, 3>().norm();
+    if (image->Voxels() != plan.voxels || image->ValuesPerVoxel() != want ||
+      image->GetHeader().dim[1] != plan.dims[0] || image->GetHeader().dim[2] != plan.dims[1] ||
+      (m - plan.matrix).cwiseAbs().maxCoeff() > 1e-4 * (1 + scale))
+    {
+      error = "'" + path + "' does not match the _V1 file: expected the same grid and " +
+        "voxel-to-world matrix with " + std::to_string(want) + " value(s) a voxel";
+      return false;
+    }
+  }
+  return true;
+}
+
+// Converts the tensors into `values` (9 a voxel) and `mask`; false when aborted.
+template <class T>
+bool ConvertTensors(const Plan& plan, const nii::Image& file, const nii::Image* v[3],
+  const nii::Image* l[3], T* values, T* mask, unsigned char* flags, NonFiniteCounter& bad,
+  vtkAlgorithm* algorithm)
+{
+  const Eigen::Matrix3d& q = plan.valueRotation;
+  const bool eigen = plan.choice.layout == nii::Layout::EigenSet;
+  return ForBlocks(algorithm, plan.voxels, [&](vtkIdType begin, vtkIdType end) {
+    vtkIdType& badHere = bad.counts.Local();
+    for (vtkIdType p = begin; p < end; ++p)
+    {
+      const std::uint64_t voxel = static_cast<std::uint64_t>(p);
+      const dti::Tensor d =
+        eigen ? nii::EigenSetTensor(v, l, voxel) : nii::FileTensor(file, plan.choice.layout, voxel);
+      const dti::Tensor out = q * d * q.transpose();
+      T* o = values + 9 * p;
+      bool finite = d.allFinite();
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+        {
+          o[3 * r + c] = static_cast<T>(out(r, c));
+          finite = finite && std::isfinite(o[3 * r + c]);
+        }
+      if (!finite)
+      {
+        ++badHere;
+        std::fill(o, o + 9, T(0));
+      }
+      if (flags)
+        flags[p] = finite ? 0 : 1;
+      mask[p] = finite && !(d.array() == 0).all() ? T(1) : T(0);
+    }
+  });
+}
+
+// Copies every volume of the file as a component of `values` (file type T, or the scaled
+// values in T); non-finite voxels counted, and zeroed and flagged when `flags`.
+template <class T, class Stored>
+bool CopyScalars(const Plan& plan, const nii::Image& file, bool scaled, T* values,
+  unsigned char* flags, NonFiniteCounter& bad, vtkAlgorithm* algorithm)
+{
+  const std::uint64_t n = plan.perVoxel;
+  return ForBlocks(algorithm, plan.voxels, [&](vtkIdType begin, vtkIdType end) {
+    vtkIdType& badHere = bad.counts.Local();
+    for (vtkIdType p = begin; p < end; ++p)
+    {
+      T* o = values + n * static_cast<std::uint64_t>(p);
+      bool finite = true;
+      for (std::uint64_t c = 0; c < n; ++c)
+      {
+        o[c] = scaled ? static_cast<T>(file.Value(static_cast<std::uint64_t>(p), c))
+                      : static_cast<T>(file.RawAs<Stored>(static_cast<std::uint64_t>(p), c));
+        finite = finite && std::isfinite(static_cast<double>(o[c]));
+      }
+      if (!finite)
+      {
+        ++badHere;
+        if (flags)
+          std::fill(o, o + n, T(0));
+      }
+      if (flags)
+        flags[p] = finite ? 0 : 1;
+    }
+  });
+}
+
+template <class Work>
+void DispatchStored(int datatype, Work&& work)
+{
+  switch (datatype)
+  {
+    case nii::UInt8: work(static_cast<unsigned char*>(nullptr)); break;
+    case nii::Int8: work(static_cast<signed char*>(nullptr)); break;
+    case nii::Int16: work(static_cast<std::int16_t*>(nullptr)); break;
+    case nii::UInt16: work(static_cast<std::uint16_t*>(nullptr)); break;
+    case nii::Int32: work(static_cast<std::int32_t*>(nullptr)); break;
+    case nii::UInt32: work(static_cast<std::uint32_t*>(nullptr)); break;
+    case nii::Int64: work(static_cast<long long*>(nullptr)); break;
+    case nii::UInt64: work(static_cast<unsigned long long*>(nullptr)); break;
+    case nii::Float32: work(static_cast<float*>(nullptr)); break;
+    default: work(static_cast<double*>(nullptr)); break;
+  }
+}
+
+bool WideType(int datatype)
+{
+  return nii::BytesPerValue(datatype) >= 4 && datatype != nii::Float32;
+}
+
+// The scalars in the file's type (vtkAOSDataArrayTemplate<Stored>) or, when scaled, in float
+// (double for 32/64-bit integer and float64 files).
+vtkSmartPointer<vtkDataArray> ReadScalars(const Plan& plan, const nii::Image& file,
+  unsigned char* flags, NonFiniteCounter& bad, vtkAlgorithm* algorithm, bool& completed)
+{
+  vtkSmartPointer<vtkDataArray> result;
+  const bool scaled = file.HasScaling();
+  DispatchStored(plan.header.datatype, [&](auto* tag) {
+    using Stored = std::remove_pointer_t<decltype(tag)>;
+    auto fill = [&](auto array) {
+      using T = typename std::remove_pointer_t<decltype(array.GetPointer())>::ValueType;
+      array->SetNumberOfComponents(static_cast<int>(plan.perVoxel));
+      dtivtk::AllocateTuples(array.GetPointer(), static_cast<vtkIdType>(plan.voxels));
+      completed = CopyScalars<T, Stored>(
+        plan, file, scaled, array->GetPointer(0), flags, bad, algorithm);
+      result = array;
+    };
+    if (!scaled)
+      fill(vtkSmartPointer<vtkAOSDataArrayTemplate<Stored>>::New());
+    else if (WideType(plan.header.datatype))
+      fill(vtkSmartPointer<vtkAOSDataArrayTemplate<double>>::New());
+    else
+      fill(vtkSmartPointer<vtkAOSDataArrayTemplate<float>>::New());
+  });
+  result->SetName("ImageScalars");
+  return result;
+}
+
+void AddString(vtkFieldData* fd, const char* name, const std::string& value)
+{
+  vtkNew<vtkStringArray> array;
+  array->SetName(name);
+  array->InsertNextValue(value);
+  fd->AddArray(array);
+}
+
+void AddDoubles(vtkFieldData* fd, const char* name, const double* values, int n)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(name);
+  array->SetNumberOfComponents(n);
+  array->InsertNextTuple(values);
+  fd->AddArray(array);
+}
+
+void AddFieldData(vtkFieldData* fd, const Plan& plan, bool ras)
+{
+  AddString(fd, "OutputSpace", ras ? "RAS" : "Voxel");
+  AddString(fd, "MatrixSource", nii::MatrixSourceName(plan.source));
+  double m[16];
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      m[4 * r + c] = plan.matrix(r, c);
+  AddDoubles(fd, "VoxelToWorld", m, 16);
+  AddString(fd, "TensorLayout", nii::InfoOf(plan.choice.layout).name);
+  AddString(fd, "LayoutInformation", Describe(plan));
+  if (plan.IsTensor())
+  {
+    AddString(fd, "TensorFrame", nii::FrameName(plan.choice.frame));
+    double q[9];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        q[3 * r + c] = plan.valueRotation(r, c);
+    AddDoubles(fd, "ValueRotation", q, 9);
+  }
+  vtkNew<vtkIntArray> intent;
+  intent->SetName("NiftiIntentCode");
+  intent->InsertNextValue(plan.header.intentCode);
+  fd->AddArray(intent);
+  if (!plan.header.description.empty())
+    AddString(fd, "NiftiDescription", plan.header.description);
+}
+} // namespace
+
+vtkDTINiftiReader::vtkDTINiftiReader()
+{
+  this->SetNumberOfInputPorts(0);
+}
+
+vtkDTINiftiReader::~vtkDTINiftiReader()
+{
+  this->SetFileName(nullptr);
+}
+
+int vtkDTINiftiReader::CanReadFile(const char* name)
+{
+  nii::Image image;
+  std::string error;
+  return name && image.OpenHeader(name, error) ? 1 : 0;
+}
+
+bool vtkDTINiftiReader::CheckRequest()
+{
+  if (this->OutputSpace != RAS && this->OutputSpace != VOXEL_SPACE)
+  {
+    vtkErrorMacro("OutputSpace is " << this->OutputSpace
+                                    << ": expected 0 (RAS) or 1 (Voxel Space).");
+    return false;
+  }
+  if (this->NonFiniteSamples != REJECT_FILE && this->NonFiniteSamples != REPLACE_WITH_ZERO)
+  {
+    vtkErrorMacro("NonFiniteSamples is " << this->NonFiniteSamples
+                                         << ": expected 0 (Reject File) or 1 (Replace With Zero).");
+    return false;
+  }
+  if (this->TensorLayout < 0 || this->TensorLayout > static_cast<int>(nii::Layout::NotTensor))
+  {
+    vtkErrorMacro("TensorLayout is " << this->TensorLayout << ": expected 0 to 6.");
+    return false;
+  }
+  if (this->TensorFrame < 0 || this->TensorFrame > static_cast<int>(nii::Frame::FslVoxel))
+  {
+    vtkErrorMacro("TensorFrame is " << this->TensorFrame
+                                    << ": expected 0 (Auto), 1 (World) or 2 (FSL Voxel).");
+    return false;
+  }
+  if (!this->FileName || !*this->FileName)
+  {
+    vtkErrorMacro("No file name: set FileName to a .nii or .nii.gz file.");
+    this->SetErrorCode(vtkErrorCode::NoFileNameError);
+    return false;
+  }
+  return true;
+}
+
+int vtkDTINiftiReader::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  // A file that cannot be used gives one error here and an empty image; the request succeeds.
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+  this->HeaderUsable = false;
+  this->LayoutInformation.clear();
+  this->SetErrorCode(vtkErrorCode::NoError);
+  if (!this->CheckRequest())
+  {
+    return 1;
+  }
+  Plan plan;
+  std::string error;
+  if (!MakePlan(this->FileName, this->TensorLayout, this->TensorFrame,
+        this->OutputSpace == RAS, plan, error))
+  {
+    vtkErrorMacro("Cannot read the NIfTI file '" << this->FileName << "': " << error << ".");
+    this->SetErrorCode(vtkErrorCode::FileFormatError);
+    this->LayoutInformation = "Cannot read the file: " + error;
+    return 1;
+  }
+  this->LayoutInformation = Describe(plan);
+  const int extent[6] = { 0, plan.dims[0] - 1, 0, plan.dims[1] - 1, 0, plan.dims[2] - 1 };
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  outInfo->Set(vtkDataObject::SPACING(), plan.spacing, 3);
+  outInfo->Set(vtkDataObject::ORIGIN(), plan.origin, 3);
+  outInfo->Set(vtkDataObject::DIRECTION(), plan.direction, 9);
+  this->HeaderUsable = true;
+  return 1;
+}
+
+int vtkDTINiftiReader::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkImageData* output = vtkImageData::GetData(outputVector->GetInformationObject(0));
+  if (!output)
+  {
+    vtkErrorMacro("Expected a vtkImageData output.");
+    return 0;
+  }
+  output->Initialize();
+  if (!this->HeaderUsable || this->DataFailedAt == this->GetMTime())
+  {
+    return 1; // RequestInformation or an earlier RequestData said why
+  }
+  this->UpdateProgress(0.0);
+  auto fail = [this](const std::string& what, unsigned long code) {
+    vtkErrorMacro(<< what);
+    this->SetErrorCode(code);
+    this->DataFailedAt = this->GetMTime();
+    return 1;
+  };
+  const std::string name = this->FileName;
+  const bool ras = this->OutputSpace == RAS;
+  Plan plan; // the file is interpreted again: it may have changed since RequestInformation
+  std::string error;
+  if (!MakePlan(name, this->TensorLayout, this->TensorFrame, ras, plan, error))
+  {
+    return fail("Cannot read the NIfTI file '" + name + "': " + error + ".",
+      vtkErrorCode::FileFormatError);
+  }
+  const bool tensor = plan.IsTensor();
+  const bool replace = this->NonFiniteSamples == REPLACE_WITH_ZERO;
+  // The peak: the output arrays, the flags, and for .nii.gz the decompressed values (a .nii is
+  // mapped: its pages belong to the page cache). A dtifit set: V1 is what MakePlan measured,
+  // the five siblings are about as large together (3 + 3 + 1 + 1 + 1 values against 3).
+  const double valueBytes = static_cast<double>(plan.voxels * plan.perVoxel) *
+    nii::BytesPerValue(plan.header.datatype) * (plan.choice.layout == nii::Layout::EigenSet ? 4 : 1);
+  const int outBytes = plan.header.datatype == nii::Float64 || (!tensor && WideType(plan.header.datatype)) ? 8 : 4;
+  const double outputBytes = static_cast<double>(plan.voxels) *
+    (tensor ? 10.0 * (plan.header.datatype == nii::Float64 ? 8 : 4)
+            : static_cast<double>(plan.perVoxel) * std::max(outBytes, nii::BytesPerValue(plan.header.datatype)));
+  const double needed = outputBytes + (replace ? plan.voxels : 0) + (plan.compressed ? valueBytes : 0);
+  std::ostringstream what;
+  what << "reading " << plan.dims[0] << " x " << plan.dims[1] << " x " << plan.dims[2] << " x "
+       << plan.perVoxel << " values (decompressed file and output arrays)";
+  if (!dtivtk::FitsMemoryBudget(needed, what.str(), error))
+  {
+    return fail("Cannot read the NIfTI file '" + name + "': " + error +
+        ". Expected a file that fits in memory.",
+      vtkErrorCode::OutOfDiskSpaceError);
+  }
+  const double budget = static_cast<double>(dtivtk::MemoryBudget());
+  nii::Image file;
+  std::unique_ptr<nii::Image> vImages[3], lImages[3];
+  if (plan.choice.layout == nii::Layout::EigenSet)
+  {
+    if (!OpenEigenSet(plan, budget, vImages, lImages, error))
+      return fail("Cannot read the dtifit set of '" + name + "': " + error + ".",
+        vtkErrorCode::FileFormatError);
+  }
+  else if (!file.ReadValues(name, budget, error))
+  {
+    return fail("Cannot read the NIfTI file '" + name + "': " + error + ".",
+      vtkErrorCode::FileFormatError);
+  }
+  this->UpdateProgress(0.2);
+  if (plan.choice.assumed && this->TensorLayout == 0)
+  {
+    vtkWarningMacro("'" << name << "': " << plan.choice.reason);
+  }
+  if (!plan.matrixWarning.empty())
+  {
+    vtkWarningMacro("'" << name << "': " << plan.matrixWarning << ".");
+  }
+
+  vtkNew<vtkImageData> image;
+  image->SetExtent(0, plan.dims[0] - 1, 0, plan.dims[1] - 1, 0, plan.dims[2] - 1);
+  image->SetOrigin(plan.origin);
+  image->SetSpacing(plan.spacing);
+  image->SetDirectionMatrix(plan.direction);
+  const vtkIdType points = static_cast<vtkIdType>(plan.voxels);
+  NonFiniteCounter bad;
+  bool completed = true;
+  vtkSmartPointer<vtkUnsignedCharArray> flags;
+  try
+  {
+    if (replace)
+    {
+      flags = vtkSmartPointer<vtkUnsignedCharArray>::New();
+      flags->SetName("NonFiniteSample");
+      dtivtk::AllocateTuples(flags.GetPointer(), points);
+    }
+    unsigned char* flagPtr = flags ? flags->GetPointer(0) : nullptr;
+    if (tensor)
+    {
+      const nii::Image* v[3] = { vImages[0].get(), vImages[1].get(), vImages[2].get() };
+      const nii::Image* l[3] = { lImages[0].get(), lImages[1].get(), lImages[2].get() };
+      auto convert = [&](auto values, auto mask) {
+        values->SetName(dtivtk::kTensors);
+        values->SetNumberOfComponents(9);
+        dtivtk::AllocateTuples(values.GetPointer(), points);
+        mask->SetName("Mask");
+        dtivtk::AllocateTuples(mask.GetPointer(), points);
+        completed = ConvertTensors(plan, file, v, l, values->GetPointer(0), mask->GetPointer(0),
+          flagPtr, bad, this);
+        image->GetPointData()->SetTensors(values);
+        image->GetPointData()->AddArray(mask);
+      };
+      if (plan.header.datatype == nii::Float64)
+        convert(vtkSmartPointer<vtkDoubleArray>::New(), vtkSmartPointer<vtkDoubleArray>::New());
+      else
+        convert(vtkSmartPointer<vtkFloatArray>::New(), vtkSmartPointer<vtkFloatArray>::New());
+    }
+    else
+    {
+      image->GetPointData()->SetScalars(ReadScalars(plan, file, flagPtr, bad, this, completed));
+    }
+  }
+  catch (const std::bad_alloc&)
+  {
+    return fail("Not enough memory for the " + std::to_string(points) + " voxels of '" + name +
+        "': expected a file that fits in memory.",
+      vtkErrorCode::OutOfDiskSpaceError);
+  }
+  if (!completed)
+  {
+    return 1; // aborted by the user: an empty output, no error
+  }
+  const vtkIdType nonFinite = bad.Total();
+  if (nonFinite > 0 && !replace)
+  {
+    return fail("The NIfTI file '" + name + "' has NaN or Inf values (or tensors beyond the " +
+        "float range once rotated) in " + std::to_string(nonFinite) + " of " +
+        std::to_string(points) +
+        " voxels, expected finite values (set NonFiniteSamples to replace them with 0 instead).",
+      vtkErrorCode::FileFormatError);
+  }
+  if (nonFinite > 0)
+  {
+    vtkWarningMacro(<< nonFinite << " of " << points << " voxels of '" << name
+                    << "' have NaN or Inf values: they are set to 0 and marked in the point "
+                       "array NonFiniteSample.");
+  }
+  if (flags)
+  {
+    image->GetPointData()->AddArray(flags);
+  }
+  AddFieldData(image->GetFieldData(), plan, ras);
+  output->ShallowCopy(image);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkDTINiftiReader::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "OutputSpace: " << (this->OutputSpace == RAS ? "RAS" : "voxel space") << "\n";
+  os << indent << "NonFiniteSamples: " << this->NonFiniteSamples << "\n";
+  os << indent << "TensorLayout: " << this->TensorLayout << "\n";
+  os << indent << "TensorFrame: " << this->TensorFrame << "\n";
+  os << indent << "LayoutInformation: " << this->LayoutInformation << "\n";
+}
