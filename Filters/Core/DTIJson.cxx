@@ -305,8 +305,10 @@ private:
     else
       while (digit(i))
         ++i;
+    bool integral = true;
     if (i < this->Size && this->Text[i] == '.')
     {
+      integral = false;
       ++i;
       if (!digit(i))
         return this->Fail("a number needs digits after its '.'");
@@ -315,6 +317,7 @@ private:
     }
     if (i < this->Size && (this->Text[i] == 'e' || this->Text[i] == 'E'))
     {
+      integral = false;
       ++i;
       if (i < this->Size && (this->Text[i] == '+' || this->Text[i] == '-'))
         ++i;
@@ -335,6 +338,11 @@ private:
       return this->Fail("a malformed number");
     out.kind = Value::Kind::Number;
     out.number = value;
+    // 2^53 itself is exact, but a longer literal may have been rounded to it: count digits.
+    const std::size_t digits = i - start - (this->Text[start] == '-' ? 1 : 0);
+    out.integral = integral &&
+      (std::fabs(value) < 9007199254740992.0 || (std::fabs(value) == 9007199254740992.0 &&
+        digits == 16 && std::memcmp(this->Text + i - 16, "9007199254740992", 16) == 0));
     this->Pos = i;
     return true;
   }
@@ -422,8 +430,7 @@ void WriteValue(std::string& out, const Value& v)
 
 bool Value::IsInteger() const
 {
-  return this->kind == Kind::Number && std::fabs(this->number) <= 9007199254740992.0 &&
-    std::floor(this->number) == this->number;
+  return this->kind == Kind::Number && this->integral;
 }
 
 const Value* Value::Find(const std::string& key) const
@@ -462,6 +469,7 @@ Value Number(double value)
   Value v;
   v.kind = Value::Kind::Number;
   v.number = value;
+  v.integral = std::fabs(value) <= 9007199254740992.0 && std::floor(value) == value;
   return v;
 }
 

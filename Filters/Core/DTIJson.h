@@ -32,12 +32,14 @@ struct Value
   Kind kind = Kind::Null;
   bool boolean = false;
   double number = 0.0;
+  bool integral = false; ///< Number: written as an integer of magnitude <= 2^53 (exact)
   std::string text;                                  ///< String
   std::vector<Value> items;                          ///< Array
   std::vector<std::pair<std::string, Value>> members; ///< Object, in the file's order
 
   bool IsNumber() const { return this->kind == Kind::Number; }
-  /// A number that is an integer of magnitude <= 2^53 (exact as a double).
+  /// A number written as an integer (no fraction, no exponent) of magnitude <= 2^53: exact
+  /// as a double. 9007199254740993 is not (it reads as 2^53), nor is 3.0.
   bool IsInteger() const;
   /// The member `key` of an object, or null when absent (or not an object).
   const Value* Find(const std::string& key) const;
