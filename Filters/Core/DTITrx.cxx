@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstring>
 #include <dirent.h>
+#include <set>
 #include <sys/stat.h>
 
 namespace dti
@@ -397,8 +398,11 @@ bool Loader::Build(const std::vector<Item>& items, Tractogram& out, std::string&
   Planned positions, offsets;
   std::vector<Planned> dpv, dps, groups;
   bool warnedDpg = false;
+  std::set<std::string> seen;
   for (const Item& item : items)
   {
+    if (!seen.insert(item.path).second)
+      return this->Fail(error, "two entries named " + item.path);
     const std::string& p = item.path;
     const std::size_t slash = p.find('/');
     const std::string folder = slash == std::string::npos ? "" : p.substr(0, slash);

@@ -39,3 +39,18 @@ target_link_options(FuzzNrrdReader PRIVATE -fsanitize=fuzzer,address)
 target_link_libraries(FuzzNrrdReader PRIVATE
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel Eigen3::Eigen "${TEEM_LIBRARY}")
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus")
+
+# The .trx reader of the core (VTK-free: zip directory, inflate, JSON header, entries), and the
+# writer it round-trips through. Seeds: Testing/Fuzz/corpus/trx (make_trx_corpus.py).
+#   build-fuzz/FuzzTrx -max_total_time=600 -rss_limit_mb=2048 build-fuzz/corpus-trx \
+#     Testing/Fuzz/corpus/trx
+find_package(ZLIB REQUIRED)
+set(core "${root}/Filters/Core")
+add_executable(FuzzTrx FuzzTrx.cxx "${core}/DTITrx.cxx" "${core}/DTITrxWrite.cxx"
+  "${core}/DTIZip.cxx" "${core}/DTIJson.cxx" "${core}/DTITractogram.cxx" "${core}/DTIMemory.cxx"
+  "${core}/DTIMappedFile.cxx" "${core}/DTIMemoryBudget.cxx")
+target_include_directories(FuzzTrx PRIVATE "${core}")
+target_compile_options(FuzzTrx PRIVATE -fsanitize=fuzzer,address -fno-omit-frame-pointer)
+target_link_options(FuzzTrx PRIVATE -fsanitize=fuzzer,address)
+target_link_libraries(FuzzTrx PRIVATE ZLIB::ZLIB)
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus-trx")
