@@ -452,6 +452,7 @@ bool Image::OpenHeader(const std::string& path, std::string& error)
 
 bool Image::ReadValues(const std::string& path, double maxBytes, std::string& error)
 {
+  error.clear(); // the reads below stop at the first error they record
   if (!this->OpenHeader(path, error))
     return false;
   const std::uint64_t total = this->ValueBytes();
