@@ -5,6 +5,8 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTITensorMeasures
     vtkDTIFiberTracking
     vtkDTINrrdReader
+    vtkDTITractogramReader
+    vtkDTITractogramWriter
     vtkDTINiftiReader
     vtkDTISpiralCurl
   HEADERS

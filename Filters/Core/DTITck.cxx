@@ -36,7 +36,8 @@ std::string Trim(const std::string& s)
 }
 
 // The value as numbers when it is nothing but finite numbers separated by blanks or commas
-// ("0.5", "0000000100", "1,2,3"); empty otherwise (text such as "file: . 345").
+// ("0.5", "0000000100", "1,2,3") of at most 15 significant digits each; empty otherwise (text
+// such as "file: . 345" or "timestamp: 1797611199.3897302151").
 std::vector<double> NumbersOf(const std::string& value)
 {
   std::vector<double> numbers;
@@ -50,6 +51,14 @@ std::vector<double> NumbersOf(const std::string& value)
     char* end = nullptr;
     const double v = std::strtod(p, &end);
     if (end == p || !std::isfinite(v) || (*end && *end != ' ' && *end != '\t' && *end != ','))
+      return {};
+    // More than 15 significant digits (tckgen's timestamp) would not survive a double: text.
+    int digits = 0;
+    bool leading = true;
+    for (const char* d = p; d < end && *d != 'e' && *d != 'E'; ++d)
+      if (*d >= '0' && *d <= '9' && !(leading && *d == '0'))
+        ++digits, leading = false;
+    if (digits > 15)
       return {};
     numbers.push_back(v);
     p = end;
