@@ -16,13 +16,13 @@
 #include "DTIMappedFile.h"
 #include "DTIMemoryBudget.h"
 #include "DTITractogram.h"
+#include "DTITrxFiles.h"
 #include "DTITrxNames.h"
 #include "DTIZip.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <dirent.h>
 #include <set>
 #include <sys/stat.h>
 
@@ -30,20 +30,11 @@ namespace dti
 {
 namespace
 {
-constexpr std::size_t Chunk = std::size_t(8) << 20; // bytes copied between checks
+using trx::Descriptor;
+using trx::Item;
+constexpr std::size_t Chunk = std::size_t(1) << 20; // bytes copied between checks (in L2)
 constexpr std::uint64_t AnyCount = ~std::uint64_t(0);
 
-/// One array of a .trx: a zip entry (stored: `bytes` in the archive; deflated: `entry`), or a
-/// file of the directory form (`file`).
-struct Item
-{
-  std::string path; ///< inside the .trx: "positions.3.float32", "dpv/fa.float32"
-  std::uint64_t size = 0;
-  const unsigned char* bytes = nullptr;
-  const unsigned char* archive = nullptr;
-  const zip::Entry* entry = nullptr;
-  std::string file;
-};
 
 /// An item recognised as an array, its sizes checked against the header.
 bool IsInteger(TractValueType type)
@@ -58,6 +49,7 @@ struct Planned
   trx::FileType type;
   std::uint64_t components = 1, tuples = 0;
 };
+
 
 class Loader
 {
@@ -276,7 +268,12 @@ bool Loader::Load(const Planned& plan, TractArray& out, bool finite, std::string
   const unsigned char* data = nullptr;
   Column<unsigned char> inflated;
   MappedFile mapped;
-  if (!this->Bytes(item, data, inflated, mapped, error))
+  // Stored bytes of a file go straight from the page cache into the output (pread): one copy,
+  // as from a mapping, but without the mapping's pages adding to the resident memory.
+  Descriptor file(plan.type.half ? -1 : item.fd);
+  if (!plan.type.half && item.fd < 0 && !item.file.empty())
+    file.Open(item.file);
+  if (file.fd < 0 && !this->Bytes(item, data, inflated, mapped, error))
     return false;
   const std::size_t outBytes =
     static_cast<std::size_t>(plan.type.half ? item.size * 2 : item.size);
@@ -302,6 +299,11 @@ bool Loader::Load(const Planned& plan, TractArray& out, bool finite, std::string
         const std::uint32_t bits = trx::FloatBitsOfHalf(h);
         std::memcpy(to + 4 * i, &bits, 4);
       }
+    else if (file.fd >= 0)
+    {
+      if (!file.Read(to, n, item.fileOffset + at))
+        return this->Fail(error, "cannot read " + item.path + " (" + std::strerror(errno) + ")");
+    }
     else if (data != dst)
       std::memcpy(to, data + at, n);
     if (finite && !trx::Finite(to, plan.type.half ? 2 * n : n, SizeOf(out.type)))
@@ -498,66 +500,12 @@ bool Loader::Build(const std::vector<Item>& items, Tractogram& out, std::string&
   return true;
 }
 
-// A zip made with `zip -r x.trx folder/` has every entry under "folder/": strip that prefix
-// when header.json is there and not at the top.
-void StripCommonFolder(std::vector<Item>& items)
-{
-  std::string prefix;
-  for (const Item& item : items)
-    if (item.path == "header.json")
-      return;
-    else if (item.path.size() > 12 && item.path.compare(item.path.size() - 12, 12, "/header.json") == 0 &&
-      std::count(item.path.begin(), item.path.end(), '/') == 1)
-      prefix = item.path.substr(0, item.path.size() - 11);
-  if (prefix.empty())
-    return;
-  for (Item& item : items)
-    if (item.path.rfind(prefix, 0) == 0)
-      item.path = item.path.substr(prefix.size());
-}
 
-// The directory form: header.json and the arrays, in folders at most two deep (dpg/GROUP/).
-bool ListDirectory(const std::string& root, const std::string& relative, int depth,
-  std::vector<Item>& items, std::string& error)
-{
-  const std::string dir = relative.empty() ? root : root + "/" + relative;
-  DIR* handle = ::opendir(dir.c_str());
-  if (!handle)
-  {
-    error = "cannot list the directory " + dir + ": " + std::strerror(errno);
-    return false;
-  }
-  std::vector<std::string> names;
-  while (const dirent* e = ::readdir(handle))
-    if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0)
-      names.emplace_back(e->d_name);
-  ::closedir(handle);
-  std::sort(names.begin(), names.end()); // a listing's order is the file system's: fix one
-  for (const std::string& name : names)
-  {
-    const std::string path = relative.empty() ? name : relative + "/" + name;
-    struct stat info;
-    if (::stat((root + "/" + path).c_str(), &info) != 0)
-      continue;
-    if (S_ISDIR(info.st_mode))
-    {
-      if (depth < 2 && !ListDirectory(root, path, depth + 1, items, error))
-        return false;
-      continue;
-    }
-    if (!S_ISREG(info.st_mode))
-      continue;
-    Item item;
-    item.path = path;
-    item.size = static_cast<std::uint64_t>(info.st_size);
-    item.file = root + "/" + path;
-    items.push_back(std::move(item));
-  }
-  return true;
-}
 } // namespace
 
-bool ParseTrxZip(const unsigned char* data, std::size_t size, const std::string& name,
+namespace
+{
+bool ParseZip(const unsigned char* data, std::size_t size, int fd, const std::string& name,
   Tractogram& out, std::string& error, const TractReadOptions& options)
 {
   std::vector<zip::Entry> entries;
@@ -572,7 +520,11 @@ bool ParseTrxZip(const unsigned char* data, std::size_t size, const std::string&
     item.path = entry.name;
     item.size = entry.size;
     if (entry.method == 0)
+    {
       item.bytes = data + entry.dataOffset;
+      item.fd = fd;
+      item.fileOffset = entry.dataOffset;
+    }
     else
     {
       item.archive = data;
@@ -580,9 +532,17 @@ bool ParseTrxZip(const unsigned char* data, std::size_t size, const std::string&
     }
     items.push_back(std::move(item));
   }
-  StripCommonFolder(items);
+  trx::StripCommonFolder(items);
   Loader loader(name, options);
   return loader.Build(items, out, error);
+}
+
+} // namespace
+
+bool ParseTrxZip(const unsigned char* data, std::size_t size, const std::string& name,
+  Tractogram& out, std::string& error, const TractReadOptions& options)
+{
+  return ParseZip(data, size, -1, name, out, error, options);
 }
 
 bool ReadTrx(const std::string& path, Tractogram& out, std::string& error,
@@ -592,14 +552,18 @@ bool ReadTrx(const std::string& path, Tractogram& out, std::string& error,
   if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
   {
     std::vector<Item> items;
-    if (!ListDirectory(path, "", 0, items, error))
+    if (!trx::ListDirectory(path, "", 0, items, error))
       return false;
     Loader loader(path, options);
     return loader.Build(items, out, error);
   }
+  // The mapping serves the directory and the small entries; the large stored ones are read
+  // with pread on a descriptor of the same file.
   MappedFile file;
   if (!file.Open(path, error))
     return false;
-  return ParseTrxZip(file.Data(), file.Size(), path, out, error, options);
+  Descriptor fd(-1);
+  fd.Open(path);
+  return ParseZip(file.Data(), file.Size(), fd.fd, path, out, error, options);
 }
 } // namespace dti

@@ -47,7 +47,8 @@ file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus")
 find_package(ZLIB REQUIRED)
 set(core "${root}/Filters/Core")
 add_executable(FuzzTrx FuzzTrx.cxx "${core}/DTITrx.cxx" "${core}/DTITrxWrite.cxx"
-  "${core}/DTIZip.cxx" "${core}/DTIJson.cxx" "${core}/DTITractogram.cxx" "${core}/DTIMemory.cxx"
+  "${core}/DTITrxFiles.cxx" "${core}/DTIZip.cxx" "${core}/DTIJson.cxx" "${core}/DTITractogram.cxx"
+  "${core}/DTIMemory.cxx"
   "${core}/DTIMappedFile.cxx" "${core}/DTIMemoryBudget.cxx")
 target_include_directories(FuzzTrx PRIVATE "${core}")
 target_compile_options(FuzzTrx PRIVATE -fsanitize=fuzzer,address -fno-omit-frame-pointer)
