@@ -326,30 +326,29 @@ int vtkDTINiftiReader::CanReadFile(const char* name)
 
 bool vtkDTINiftiReader::CheckRequest()
 {
+  // Enumerations out of range are said, not clamped (as the other proxies' are).
+  const std::string file = this->FileName && *this->FileName
+    ? std::string("Cannot read the NIfTI file '") + this->FileName + "': "
+    : std::string();
+  std::string wrong;
   if (this->OutputSpace != RAS && this->OutputSpace != VOXEL_SPACE)
+    wrong = "OutputSpace is " + std::to_string(this->OutputSpace) +
+      ", expected 0 (RAS) or 1 (Voxel Space)";
+  else if (this->NonFiniteSamples != REJECT_FILE && this->NonFiniteSamples != REPLACE_WITH_ZERO)
+    wrong = "NonFiniteSamples is " + std::to_string(this->NonFiniteSamples) +
+      ", expected 0 (Reject File) or 1 (Replace With Zero)";
+  else if (this->TensorLayout < 0 || this->TensorLayout > static_cast<int>(nii::Layout::NotTensor))
+    wrong = "TensorLayout is " + std::to_string(this->TensorLayout) +
+      ", expected 0 (Auto) to 6 (Not A Tensor)";
+  else if (this->TensorFrame < 0 || this->TensorFrame > static_cast<int>(nii::Frame::FslVoxel))
+    wrong = "TensorFrame is " + std::to_string(this->TensorFrame) +
+      ", expected 0 (Auto), 1 (World) or 2 (FSL Voxel)";
+  if (!wrong.empty())
   {
-    vtkErrorMacro("OutputSpace is " << this->OutputSpace
-                                    << ": expected 0 (RAS) or 1 (Voxel Space).");
+    vtkErrorMacro(<< file << wrong << ".");
     return false;
   }
-  if (this->NonFiniteSamples != REJECT_FILE && this->NonFiniteSamples != REPLACE_WITH_ZERO)
-  {
-    vtkErrorMacro("NonFiniteSamples is " << this->NonFiniteSamples
-                                         << ": expected 0 (Reject File) or 1 (Replace With Zero).");
-    return false;
-  }
-  if (this->TensorLayout < 0 || this->TensorLayout > static_cast<int>(nii::Layout::NotTensor))
-  {
-    vtkErrorMacro("TensorLayout is " << this->TensorLayout << ": expected 0 to 6.");
-    return false;
-  }
-  if (this->TensorFrame < 0 || this->TensorFrame > static_cast<int>(nii::Frame::FslVoxel))
-  {
-    vtkErrorMacro("TensorFrame is " << this->TensorFrame
-                                    << ": expected 0 (Auto), 1 (World) or 2 (FSL Voxel).");
-    return false;
-  }
-  if (!this->FileName || !*this->FileName)
+  if (file.empty())
   {
     vtkErrorMacro("No file name: set FileName to a .nii or .nii.gz file.");
     this->SetErrorCode(vtkErrorCode::NoFileNameError);

@@ -54,9 +54,8 @@ def save(data, affine, path, intent=None, description=None, qform_only=False):
         header.set_intent(intent)
     if description is not None:
         header["descrip"] = description
-    if qform_only:
-        header.set_sform(None, code=0)
-        header.set_qform(affine, code=1)
+    header.set_qform(affine, code=1)
+    header.set_sform(None if qform_only else affine, code=0 if qform_only else 1)
     nib.save(image, path)
     return path
 
