@@ -161,6 +161,26 @@ image, log = nt.read(path("dtifit3_V1.nii.gz"))
 check(image.GetNumberOfPoints() == 0 and "dtifit3_V2.nii[.gz] (or _V3)" in log and
       "dtifit3_L2" in log, "a _V1 with only _L1 beside it: an error naming the missing files")
 
+# Zeros outside the brain (DIPY and dtifit write them where their mask is 0): Mask 0 there.
+masked_fit, _ = nt.dipy_fit(path("dwi.nii.gz"), path("bvals"), path("bvecs"), mask=mask)
+nt.save(nt.upper(masked_fit.quadratic_form), affine, path("fsl-masked.nii.gz"))
+image, _ = nt.read(path("fsl-masked.nii.gz"))
+zero = ~(masked_fit.quadratic_form != 0).any(axis=(-1, -2))
+check(zero.sum() > 100 and np.array_equal(nt.array_ijk(image, "Mask") == 0, zero)
+      and np.array_equal(zero, ~mask),
+      "a fit with a mask: Mask is 0 on exactly the %d all-zero (outside the mask) voxels"
+      % zero.sum())
+
+# Voxel Space: the grid at the origin with the voxel size, tensors in the voxel axes R^T D R.
+image, _ = nt.read(path("fsl_tensor.nii.gz"), OutputSpace=1)
+grid = np.diag(list(np.linalg.norm(affine[:3, :3], axis=0)) + [1.0])
+check_close("Voxel Space: origin 0, spacing = voxel size, axes x y z",
+            nt.index_to_world(image), grid, 1e-5)
+r = nt.polar(affine[:3, :3])
+voxel_axes = np.einsum("ji,...jk,kl->...il", r, reference, r)
+error = relative(nt.tensors_ijk(image), voxel_axes).max()
+check(error < TOLERANCE, "Voxel Space: tensors = R^T D_world R (max relative %.2g)" % error)
+
 # --- DIPY's own data: small_101D (uint16, det < 0), FSL bvecs read by DIPY and by MRtrix3 -----
 small = nt.SMALL_101D
 nt.mrtrix("dwi2tensor", "-ols", "-iter", "0", "-fslgrad", small + ".bvec", small + ".bval",
