@@ -17,7 +17,7 @@ libgl2ps-dev libgdal-dev libfreetype-dev libavcodec-dev libavformat-dev libavuti
 libswscale-dev libexpat1-dev libboost-dev libdouble-conversion-dev zlib1g-dev libx11-dev
 libxt-dev mpi-default-dev python3-mpi4py libpython3-dev libgl-dev libglu1-mesa-dev libtbb-dev
 libjsoncpp-dev libpugixml-dev libprotobuf-dev libcgns-dev libexodusii-dev libfmt-dev libproj-dev
-xvfb xauth libteem-dev teem-apps mrtrix3 python3-nibabel"
+xvfb xauth libteem-dev teem-apps mrtrix3 python3-nibabel python3-dipy"
 
 dti_install_dependencies() {
   missing=""
