@@ -17,9 +17,9 @@ import dtitest
 from dtitest import CapturedErrors
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
-DATA = "/work/shared/data"
-MSMT_DWI = os.path.join(DATA, "mrtrix-invivo", "dwi-msmt-15x15x11.mif")
-MSMT_MASK = os.path.join(DATA, "mrtrix-invivo", "mask-msmt-15x15x11.mif")
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Data", "mrtrix")
+MSMT_DWI = os.path.join(DATA, "dwi-msmt-15x15x11.mif")
+MSMT_MASK = os.path.join(DATA, "mask-msmt-15x15x11.mif")
 DIPY_FILES = "/usr/lib/python3/dist-packages/dipy/data/files"
 SMALL_101D = os.path.join(DIPY_FILES, "small_101D")
 
