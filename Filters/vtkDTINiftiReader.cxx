@@ -99,13 +99,16 @@ bool MakePlan(const std::string& path, int layout, int frame, bool ras, Plan& pl
   return true;
 }
 
+// One line for the panel (whose field shows its end when it is long): what was chosen, and
+// for a guess how to change it. The full reason goes into the warning and the field data.
 std::string Describe(const Plan& plan)
 {
   std::ostringstream text;
-  text << "Layout: " << nii::InfoOf(plan.choice.layout).name;
+  text << (plan.choice.assumed ? "Guess: " : "") << nii::InfoOf(plan.choice.layout).name;
   if (plan.IsTensor())
-    text << "; frame: " << nii::FrameName(plan.choice.frame);
-  text << "; matrix: " << nii::MatrixSourceName(plan.source) << ". " << plan.choice.reason;
+    text << ", frame " << nii::FrameName(plan.choice.frame);
+  text << ", " << nii::MatrixSourceName(plan.source) << " matrix"
+       << (plan.choice.assumed ? "; set Tensor Layout if wrong." : ".");
   return text.str();
 }
 
@@ -289,6 +292,7 @@ void AddFieldData(vtkFieldData* fd, const Plan& plan, bool ras)
   AddDoubles(fd, "VoxelToWorld", m, 16);
   AddString(fd, "TensorLayout", nii::InfoOf(plan.choice.layout).name);
   AddString(fd, "LayoutInformation", Describe(plan));
+  AddString(fd, "LayoutReason", plan.choice.reason);
   if (plan.IsTensor())
   {
     AddString(fd, "TensorFrame", nii::FrameName(plan.choice.frame));

@@ -68,8 +68,10 @@
       <StringVectorProperty name="LayoutInformation" label="Layout Information"
         command="GetLayoutInformation" information_only="1" panel_visibility="default">
         <Documentation>
-          What the reader decided for this file: the layout, the frame and the source of the
-          voxel-to-world matrix, and why (a guess says so and how to change it).
+          What the reader decided for this file, in one line: the layout, the frame and the
+          source of the voxel-to-world matrix (sform, qform or pixdim). A layout that Auto had
+          to guess starts with "Guess:" and ends with how to change it; the warning and the
+          field data array LayoutReason say why it was chosen.
         </Documentation>
       </StringVectorProperty>
       <IntVectorProperty name="OutputSpace" label="Output Space" command="SetOutputSpace"

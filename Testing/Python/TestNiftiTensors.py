@@ -146,7 +146,8 @@ for name, properties, layout, frame, source in CASES:
 
 # Auto's guesses are said; the wrong frame or layout would be caught by the same comparison.
 _, log = nt.read(path("fsl_tensor.nii.gz"))
-check("assumed FSL dtifit's upper triangle" in log and "assumed" in nt.read.information,
+check("assumed FSL dtifit's upper triangle" in log
+      and nt.read.information.startswith("Guess: Upper Triangle (FSL)"),
       "a 4-D 6-volume file without intent: one warning and Layout Information say the guess")
 _, log = nt.read(path("mrtrix-dt.nii"))
 check("assumed MRtrix3's order" in log, "an MRtrix3 file: the guess from its description is said")
