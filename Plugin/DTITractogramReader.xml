@@ -28,7 +28,7 @@
         <FileListDomain name="files" />
         <Documentation>The .tck, .trk or .trx file (or .trx directory) to read.</Documentation>
       </StringVectorProperty>
-      <StringVectorProperty name="ScalarFileName" label="Scalar File (.tsf)"
+      <StringVectorProperty name="ScalarFileName" label="Scalar File Name"
         command="SetScalarFileName" number_of_elements="1" default_values="" animateable="0">
         <FileListDomain name="files" />
         <Hints>

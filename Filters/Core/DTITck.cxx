@@ -352,9 +352,12 @@ bool ParseTsf(const unsigned char* data, std::size_t size, const std::string& na
     }
     ++streamline;
   }
-  if (!ended)
+  // tcksample ends a .tsf after the last NaN, without the Inf that ends a .tck: both are fine
+  // when every streamline is complete.
+  if (!ended && streamline != streamlines)
   {
-    error = name + ": the values end without the Inf that ends a .tsf file (truncated file?)";
+    error = name + ": the values end after " + std::to_string(streamline) + " of the " +
+      std::to_string(streamlines) + " streamlines (truncated file?)";
     return false;
   }
   if (streamline != streamlines)
@@ -522,7 +525,7 @@ bool WriteTsf(
       sink.Put(static_cast<float>(ValueAt(values, i)));
     sink.Put(std::numeric_limits<float>::quiet_NaN());
   }
-  sink.Put(std::numeric_limits<float>::infinity());
+  // No Inf after the last NaN: MRtrix3's own .tsf files (tcksample) end there.
   sink.Flush();
   return file.Close(error);
 }

@@ -301,7 +301,9 @@ TEST(TractogramTsf, RoundTripAndMismatches)
   EXPECT_NE(parse({ 1, 2, kNaN, kNaN, 3, kNaN, kNaN, kInf }).find("only 3 streamlines"),
     std::string::npos);
   EXPECT_NE(parse({ 1, 2, kNaN, kNaN, kInf }).find("2 streamlines of values"), std::string::npos);
-  EXPECT_NE(parse({ 1, 2, kNaN, kNaN, 3, kNaN }).find("truncated"), std::string::npos);
+  EXPECT_EQ(parse({ 1, 2, kNaN, kNaN, 3, kNaN }), "") << "tcksample writes no Inf at the end";
+  EXPECT_NE(parse({ 1, 2, kNaN, kNaN, 3 }).find("end after 2 of the 3 streamlines"),
+    std::string::npos);
   const std::vector<unsigned char> tck = TckBytes({ kInf, kInf, kInf });
   dti::TractArray out;
   EXPECT_FALSE(dti::ParseTsf(tck.data(), tck.size(), "x.tsf", t, out, error));
