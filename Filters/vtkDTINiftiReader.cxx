@@ -56,6 +56,18 @@ struct Plan
   bool IsTensor() const { return this->choice.layout != nii::Layout::NotTensor; }
 };
 
+// Q of D_out = Q D Q^T: the frame's rotation into world, then into the voxel axes for
+// VOXEL_SPACE output.
+void SetValueRotation(Plan& plan, bool ras)
+{
+  const Eigen::Matrix3d a = plan.matrix.topLeftCorner<3, 3>();
+  plan.valueRotation = nii::FrameToWorld(plan.choice.frame, a);
+  if (!ras)
+  {
+    plan.valueRotation = nii::PolarRotation(a).transpose() * plan.valueRotation;
+  }
+}
+
 bool MakePlan(const std::string& path, int layout, int frame, bool ras, Plan& plan,
   std::string& error)
 {
@@ -91,11 +103,7 @@ bool MakePlan(const std::string& path, int layout, int frame, bool ras, Plan& pl
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       plan.direction[3 * r + c] = direction(r, c);
-  plan.valueRotation = nii::FrameToWorld(plan.choice.frame, a);
-  if (!ras)
-  {
-    plan.valueRotation = nii::PolarRotation(a).transpose() * plan.valueRotation;
-  }
+  SetValueRotation(plan, ras);
   return true;
 }
 
@@ -385,7 +393,9 @@ int vtkDTINiftiReader::RequestInformation(
     this->LayoutInformation = "Cannot read the file: " + error;
     return 1;
   }
-  this->LayoutInformation = Describe(plan);
+  // A guess that RequestData checked against the values stays until a property changes.
+  this->LayoutInformation =
+    this->CheckedAt == this->GetMTime() ? this->CheckedInformation : Describe(plan);
   const int extent[6] = { 0, plan.dims[0] - 1, 0, plan.dims[1] - 1, 0, plan.dims[2] - 1 };
   outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
   outInfo->Set(vtkDataObject::SPACING(), plan.spacing, 3);
@@ -463,6 +473,12 @@ int vtkDTINiftiReader::RequestData(
   this->UpdateProgress(0.2);
   if (plan.choice.assumed && this->TensorLayout == 0)
   {
+    // The header's guess checked against the values (DTINiftiTensors.h); the panel's line too.
+    nii::CheckGuessAgainstValues(file, static_cast<nii::Frame>(this->TensorFrame), plan.choice);
+    SetValueRotation(plan, ras);
+    this->LayoutInformation = Describe(plan);
+    this->CheckedInformation = this->LayoutInformation;
+    this->CheckedAt = this->GetMTime();
     vtkWarningMacro("'" << name << "': " << plan.choice.reason);
   }
   if (!plan.matrixWarning.empty())

@@ -122,6 +122,8 @@ protected:
   int TensorLayout = 0;
   int TensorFrame = 0;
   std::string LayoutInformation;
+  std::string CheckedInformation; ///< LayoutInformation after RequestData checked a guess
+  vtkMTimeType CheckedAt = 0;     ///< this->GetMTime() of that check
   bool HeaderUsable = false;     ///< set by RequestInformation: the header passed every check
   vtkMTimeType DataFailedAt = 0; ///< this->GetMTime() when RequestData last failed
 

@@ -4,7 +4,9 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdio>
 
 namespace dti
 {
@@ -156,6 +158,61 @@ bool ChooseLayout(const Header& h, const std::string& path, Layout layout, Frame
     (frame == Frame::Auto ? std::string(" (") + info.tool + "'s)" : std::string(" (set)")) +
     ". Change TensorLayout and TensorFrame if the file came from another tool.";
   return true;
+}
+
+bool CheckGuessAgainstValues(const Image& image, Frame frame, LayoutChoice& choice)
+{
+  if (!choice.assumed || image.ValuesPerVoxel() != 6)
+    return false;
+  const Layout orders[3] = { Layout::UpperTriangle, Layout::Mrtrix, Layout::LowerTriangle };
+  const int diagonal[3][3] = { { 0, 3, 5 }, { 0, 1, 2 }, { 0, 2, 5 } };
+  const std::uint64_t voxels = image.Voxels();
+  const std::uint64_t step = std::max<std::uint64_t>(1, voxels >> 20);
+  std::uint64_t counted = 0, positive[3] = { 0, 0, 0 };
+  for (std::uint64_t v = 0; v < voxels; v += step)
+  {
+    double values[6];
+    bool zero = true;
+    for (int c = 0; c < 6; ++c)
+    {
+      values[c] = image.Value(v, static_cast<std::uint64_t>(c));
+      zero = zero && values[c] == 0;
+    }
+    if (zero)
+      continue;
+    ++counted;
+    for (int o = 0; o < 3; ++o)
+      positive[o] += values[diagonal[o][0]] > 0 && values[diagonal[o][1]] > 0 &&
+        values[diagonal[o][2]] > 0;
+  }
+  if (counted == 0)
+    return false;
+  double share[3];
+  int guessed = 0, best = 0;
+  for (int o = 0; o < 3; ++o)
+  {
+    share[o] = static_cast<double>(positive[o]) / static_cast<double>(counted);
+    guessed = orders[o] == choice.layout ? o : guessed;
+    best = share[o] > share[best] ? o : best;
+  }
+  char text[200];
+  std::snprintf(text, sizeof text,
+    " Voxels whose diagonal entries are all > 0 in each order: upper triangle %.1f%%, "
+    "diagonal first %.1f%%, lower triangle %.1f%% (of %llu non-zero voxels).",
+    100 * share[0], 100 * share[1], 100 * share[2], static_cast<unsigned long long>(counted));
+  if (share[guessed] < 0.9 && share[best] >= 0.97 && best != guessed)
+  {
+    const LayoutInfo& info = InfoOf(orders[best]);
+    choice.layout = orders[best];
+    choice.frame = frame == Frame::Auto ? info.frame : frame;
+    choice.reason = std::string("6 volumes without an intent code: the values say ") + info.name +
+      " (" + info.tool + "), not the " + InfoOf(orders[guessed]).name + " that the header " +
+      "suggested;" + text + " Frame " + FrameName(choice.frame) +
+      ". Change TensorLayout and TensorFrame if the file came from another tool.";
+    return true;
+  }
+  choice.reason += text;
+  return false;
 }
 
 Eigen::Matrix3d FrameToWorld(Frame frame, const Eigen::Matrix3d& a)

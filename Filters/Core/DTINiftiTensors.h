@@ -82,6 +82,17 @@ struct LayoutChoice
 bool ChooseLayout(const Header& h, const std::string& path, Layout layout, Frame frame,
   LayoutChoice& choice, std::string& error);
 
+/// Checks Auto's guess for a 4-D six-volume file against the values themselves: a diffusion
+/// tensor's diagonal entries are positive (D_ii = e_i^T D e_i > 0 for a positive definite D),
+/// its off-diagonal ones are negative about half the time, and the three orders put different
+/// entries on the diagonal (upper: 0 3 5, diagonal first: 0 1 2, lower: 0 2 5). For each order,
+/// the share of the non-zero voxels (every voxel up to 2^20, then evenly spaced ones) whose
+/// three diagonal entries are > 0 is measured; when the guessed order's share is below 0.9 and
+/// another's is at least 0.97, that order is taken instead (with its tool's frame unless the
+/// frame was set). Either way `choice.reason` gains the shares. Returns true when it changed
+/// the layout. Does nothing for a choice that was not assumed.
+bool CheckGuessAgainstValues(const Image& image, Frame frame, LayoutChoice& choice);
+
 /// Q of D_world = Q D Q^T for values in `frame` (World: identity; FslVoxel: R F, see above) of
 /// an image with voxel-to-world 3x3 `a`.
 Eigen::Matrix3d FrameToWorld(Frame frame, const Eigen::Matrix3d& a);

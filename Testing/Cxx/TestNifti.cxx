@@ -414,3 +414,37 @@ TEST(Nifti, EigenSetRebuildsTheTensor)
   EXPECT_FALSE(nii::FindEigenSet(TempPath("absent_V1.nii"), paths, error));
   EXPECT_NE(error.find("absent_L1"), std::string::npos) << error;
 }
+
+TEST(Nifti, GuessCheckedAgainstValues)
+{
+  // 200 positive definite tensors with off-diagonals of both signs, in MRtrix3's order
+  // (xx yy zz xy xz yz), in a file whose header makes Auto guess FSL's upper triangle.
+  const int n = 200;
+  std::vector<float> values(6 * n);
+  for (int v = 0; v < n; ++v)
+  {
+    const double s = std::sin(0.37 * v), c = std::cos(0.53 * v);
+    const float entries[6] = { 1.5f, 1.0f, 0.8f, static_cast<float>(0.3 * s),
+      static_cast<float>(0.2 * c), static_cast<float>(-0.25 * s * c) };
+    for (int k = 0; k < 6; ++k)
+      values[k * n + v] = entries[k];
+  }
+  const std::string path = TempPath("mrtrix_order.nii");
+  WriteFile(path, FileBytes(Basic(false, { n, 1, 1, 6 }), values));
+  nii::Image image;
+  std::string error;
+  ASSERT_TRUE(image.ReadValues(path, 1e9, error)) << error;
+  nii::LayoutChoice choice;
+  ASSERT_TRUE(nii::ChooseLayout(image.GetHeader(), path, nii::Layout::Auto, nii::Frame::Auto, choice, error));
+  ASSERT_EQ(choice.layout, nii::Layout::UpperTriangle);
+  EXPECT_TRUE(nii::CheckGuessAgainstValues(image, nii::Frame::Auto, choice));
+  EXPECT_EQ(choice.layout, nii::Layout::Mrtrix);
+  EXPECT_EQ(choice.frame, nii::Frame::World);
+  EXPECT_NE(choice.reason.find("diagonal first 100.0%"), std::string::npos) << choice.reason;
+  // A choice that was not a guess is left alone.
+  nii::LayoutChoice forced;
+  forced.layout = nii::Layout::UpperTriangle;
+  EXPECT_FALSE(nii::CheckGuessAgainstValues(image, nii::Frame::Auto, forced));
+  EXPECT_EQ(forced.layout, nii::Layout::UpperTriangle);
+  std::remove(path.c_str());
+}

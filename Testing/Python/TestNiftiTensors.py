@@ -152,12 +152,28 @@ check("assumed FSL dtifit's upper triangle" in log
 _, log = nt.read(path("mrtrix-dt.nii"))
 check("assumed MRtrix3's order" in log, "an MRtrix3 file: the guess from its description is said")
 wrong_frame = nt.tensors_ijk(nt.read(path("fsl_tensor.nii.gz"), TensorFrame=1)[0])
-wrong_layout = nt.tensors_ijk(nt.read(path("dipy-lower4d.nii"))[0])
+wrong_layout = nt.tensors_ijk(nt.read(path("dipy-lower4d.nii"), TensorLayout=2)[0])
 check(relative(wrong_frame, reference).max() > 0.05 and
       relative(wrong_layout, reference).max() > 0.05,
       "sensitivity: the FSL file read in World axes (%.2g) and the 4-D lower triangle read as "
-      "Auto's upper triangle (%.2g) are far from MRtrix3's"
+      "an upper triangle (%.2g) are far from MRtrix3's"
       % (relative(wrong_frame, reference).max(), relative(wrong_layout, reference).max()))
+# Auto on a 4-D lower triangle without intent: the header suggests FSL's order, the values
+# (diagonal entries > 0) say lower triangle, and the reader follows the values.
+image, log = nt.read(path("dipy-lower4d.nii"))
+error = relative(nt.tensors_ijk(image), reference).max()
+check("the values say Lower Triangle" in log and nt.read.information.startswith(
+      "Guess: Lower Triangle") and error < TOLERANCE,
+      "Auto on a 4-D lower triangle: the values overrule the header's guess (max relative %.2g)"
+      % error)
+nt.save(mr, affine, path("mrtrix-nodescrip.nii"))
+image, log = nt.read(path("mrtrix-nodescrip.nii"))
+error = relative(nt.tensors_ijk(image), reference).max()
+check("the values say Diagonal First" in log and error < TOLERANCE,
+      "Auto on MRtrix3's order without its description: found from the values, World frame "
+      "(max relative %.2g)" % error)
+_, log = nt.read(path("fsl_tensor.nii.gz"))
+check("upper triangle 100.0%" in log, "the FSL file: its own order has every diagonal > 0")
 image, log = nt.read(path("dtifit3_V1.nii.gz"))
 check(image.GetNumberOfPoints() == 0 and "dtifit3_V2.nii[.gz] (or _V3)" in log and
       "dtifit3_L2" in log, "a _V1 with only _L1 beside it: an error naming the missing files")

@@ -108,6 +108,7 @@ def read(path, **properties):
     with CapturedErrors() as log:
         reader = simple.DTINiftiReader(FileName=path, **properties)
         image = dtitest.fetch(reader)
+        reader.UpdatePipelineInformation()  # as the GUI does after Apply
         information = reader.GetProperty("LayoutInformation").GetElement(0)
     simple.Delete(reader)
     read.information = information
