@@ -62,6 +62,142 @@ void FiberTangents(const std::vector<double>& p, vtkIdType n, float* out)
     }
   }
 }
+// The input's fibers: its line and polyline cells with at least 2 points, all finite.
+struct FiberSelection
+{
+  std::vector<vtkIdType> cells;
+  vtkIdType points = 0;        ///< points of the selected cells
+  vtkIdType skippedCells = 0;  ///< cells that are not lines
+  vtkIdType skippedFibers = 0; ///< lines with < 2 points or a NaN/Inf point
+};
+
+FiberSelection SelectFibers(vtkDataSet* input)
+{
+  FiberSelection selection;
+  vtkNew<vtkIdList> ids;
+  double p[3];
+  const vtkIdType numberOfCells = input->GetNumberOfCells();
+  for (vtkIdType c = 0; c < numberOfCells; ++c)
+  {
+    const int type = input->GetCellType(c);
+    if (type != VTK_LINE && type != VTK_POLY_LINE)
+    {
+      ++selection.skippedCells;
+      continue;
+    }
+    input->GetCellPoints(c, ids);
+    bool finite = ids->GetNumberOfIds() >= 2;
+    for (vtkIdType i = 0; finite && i < ids->GetNumberOfIds(); ++i)
+    {
+      input->GetPoint(ids->GetId(i), p);
+      finite = IsFinite(p);
+    }
+    if (!finite)
+    {
+      ++selection.skippedFibers;
+      continue;
+    }
+    selection.cells.push_back(c);
+    selection.points += ids->GetNumberOfIds();
+  }
+  return selection;
+}
+
+// The output's own arrays (beside the input's, copied along), sized for the selected fibers.
+struct LineArrays
+{
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkIdTypeArray> originalPointIds, originalCellIds;
+  vtkNew<vtkFloatArray> tangents, fiberIds; ///< used only when switched on
+  std::vector<double> segmentLengths;       ///< with the fiber ids
+  bool withTangents = false, withFiberIds = false;
+
+  LineArrays(vtkIdType fibers, vtkIdType points, bool computeTangents, bool computeFiberIds)
+    : withTangents(computeTangents)
+    , withFiberIds(computeFiberIds)
+  {
+    this->points->SetDataTypeToFloat();
+    this->points->SetNumberOfPoints(points);
+    this->lines->AllocateExact(fibers, points);
+    this->originalPointIds->SetName("vtkOriginalPointIds");
+    this->originalPointIds->SetNumberOfTuples(points);
+    this->originalCellIds->SetName("vtkOriginalCellIds");
+    this->originalCellIds->SetNumberOfTuples(fibers);
+    if (this->withTangents)
+    {
+      this->tangents->SetName(vtkDTILineAttributes::TangentArrayName());
+      this->tangents->SetNumberOfComponents(3);
+      this->tangents->SetNumberOfTuples(points);
+    }
+    if (this->withFiberIds)
+    {
+      this->fiberIds->SetName(vtkDTILineAttributes::FiberIdArrayName());
+      this->fiberIds->SetNumberOfComponents(3);
+      this->fiberIds->SetNumberOfTuples(points);
+      this->segmentLengths.reserve(static_cast<size_t>(points));
+    }
+  }
+};
+
+// Fiber f's ids on its n vertices from `first` on, and its segments' lengths.
+void WriteFiberIds(LineArrays& out, std::size_t f, const std::vector<double>& fiberPoints,
+  vtkIdType first, vtkIdType n)
+{
+  const auto id = static_cast<unsigned long long>(f);
+  float* ids = out.fiberIds->GetPointer(3 * first);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    ids[3 * i + 0] = static_cast<float>(id & 0xffffu);
+    ids[3 * i + 1] = static_cast<float>((id >> 16) & 0xffffu);
+    // Indices above 2^24 would lose exactness in a float: no fiber is that long.
+    ids[3 * i + 2] = static_cast<float>(std::min<vtkIdType>(i, (1 << 24) - 1));
+    if (i > 0)
+    {
+      out.segmentLengths.push_back(Distance(&fiberPoints[3 * (i - 1)], &fiberPoints[3 * i]));
+    }
+  }
+}
+
+// A low percentile rather than the minimum: one duplicated point must not make every segment
+// of the data count as a neighbour.
+double TypicalSegmentLength(std::vector<double>& lengths)
+{
+  if (lengths.empty())
+  {
+    return 0.0;
+  }
+  auto nth = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 10);
+  std::nth_element(lengths.begin(), nth, lengths.end());
+  return *nth;
+}
+
+// Moves the arrays into `output`.
+void Finish(LineArrays& arrays, vtkIdType points, vtkPolyData* output)
+{
+  arrays.points->SetNumberOfPoints(points);
+  output->SetPoints(arrays.points);
+  output->SetLines(arrays.lines);
+  vtkPointData* outPD = output->GetPointData();
+  // The copied attributes must not steer the mapper: input normals would switch VTK's own
+  // lighting on, input tangents would become its "tangentMC" attribute.
+  outPD->SetActiveAttribute(-1, vtkDataSetAttributes::NORMALS);
+  outPD->SetActiveAttribute(-1, vtkDataSetAttributes::TANGENTS);
+  outPD->AddArray(arrays.originalPointIds);
+  output->GetCellData()->AddArray(arrays.originalCellIds);
+  if (arrays.withTangents)
+  {
+    outPD->AddArray(arrays.tangents);
+  }
+  if (arrays.withFiberIds)
+  {
+    outPD->AddArray(arrays.fiberIds);
+    vtkNew<vtkDoubleArray> length;
+    length->SetName(vtkDTILineAttributes::SegmentLengthArrayName());
+    length->InsertNextValue(TypicalSegmentLength(arrays.segmentLengths));
+    output->GetFieldData()->AddArray(length);
+  }
+}
 } // namespace
 
 int vtkDTILineAttributes::FillInputPortInformation(int, vtkInformation* info)
@@ -86,161 +222,62 @@ int vtkDTILineAttributes::RequestData(
     return 1;
   }
 
-  // First pass: which cells are fibers, and how many points they have in all.
-  const vtkIdType numberOfCells = input->GetNumberOfCells();
-  std::vector<vtkIdType> fibers;
-  vtkIdType numberOfPoints = 0;
-  vtkIdType skippedCells = 0;
-  vtkIdType skippedFibers = 0;
-  vtkNew<vtkIdList> ids;
-  double p[3];
-  for (vtkIdType c = 0; c < numberOfCells; ++c)
-  {
-    const int type = input->GetCellType(c);
-    if (type != VTK_LINE && type != VTK_POLY_LINE)
-    {
-      ++skippedCells;
-      continue;
-    }
-    input->GetCellPoints(c, ids);
-    bool finite = ids->GetNumberOfIds() >= 2;
-    for (vtkIdType i = 0; finite && i < ids->GetNumberOfIds(); ++i)
-    {
-      input->GetPoint(ids->GetId(i), p);
-      finite = IsFinite(p);
-    }
-    if (!finite)
-    {
-      ++skippedFibers;
-      continue;
-    }
-    fibers.push_back(c);
-    numberOfPoints += ids->GetNumberOfIds();
-  }
-  if (skippedCells || skippedFibers)
+  const FiberSelection fibers = SelectFibers(input);
+  if (fibers.skippedCells || fibers.skippedFibers)
   {
     vtkWarningMacro(<< "Illuminated lines draw line and polyline cells only: left out "
-                    << skippedCells << " other cells and " << skippedFibers
+                    << fibers.skippedCells << " other cells and " << fibers.skippedFibers
                     << " fibers with fewer than 2 points or a NaN/Inf coordinate.");
   }
-
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToFloat();
-  points->SetNumberOfPoints(numberOfPoints);
-  vtkNew<vtkCellArray> lines;
-  lines->AllocateExact(static_cast<vtkIdType>(fibers.size()), numberOfPoints);
-
+  const auto fiberCount = static_cast<vtkIdType>(fibers.cells.size());
+  LineArrays arrays(fiberCount, fibers.points, this->ComputeTangents, this->ComputeFiberIds);
+  vtkPointData* inPD = input->GetPointData();
   vtkPointData* outPD = output->GetPointData();
   vtkCellData* outCD = output->GetCellData();
-  outPD->CopyAllocate(input->GetPointData(), numberOfPoints);
-  outCD->CopyAllocate(input->GetCellData(), static_cast<vtkIdType>(fibers.size()));
+  outPD->CopyAllocate(inPD, fibers.points);
+  outCD->CopyAllocate(input->GetCellData(), fiberCount);
 
-  vtkNew<vtkIdTypeArray> originalPointIds;
-  originalPointIds->SetName("vtkOriginalPointIds");
-  originalPointIds->SetNumberOfTuples(numberOfPoints);
-  vtkNew<vtkIdTypeArray> originalCellIds;
-  originalCellIds->SetName("vtkOriginalCellIds");
-  originalCellIds->SetNumberOfTuples(static_cast<vtkIdType>(fibers.size()));
-
-  vtkNew<vtkFloatArray> tangents;
-  if (this->ComputeTangents)
-  {
-    tangents->SetName(TangentArrayName());
-    tangents->SetNumberOfComponents(3);
-    tangents->SetNumberOfTuples(numberOfPoints);
-  }
-  vtkNew<vtkFloatArray> fiberIds;
-  std::vector<double> segmentLengths;
-  if (this->ComputeFiberIds)
-  {
-    fiberIds->SetName(FiberIdArrayName());
-    fiberIds->SetNumberOfComponents(3);
-    fiberIds->SetNumberOfTuples(numberOfPoints);
-    segmentLengths.reserve(static_cast<size_t>(numberOfPoints));
-  }
-
+  // One fiber at a time: its points (unshared), the input's arrays, tangents and ids.
+  vtkNew<vtkIdList> ids;
   std::vector<double> fiberPoints;
   vtkIdType next = 0;
-  const vtkIdType progressStep = std::max<vtkIdType>(1, static_cast<vtkIdType>(fibers.size()) / 20);
-  for (size_t f = 0; f < fibers.size(); ++f)
+  const vtkIdType progressStep = std::max<vtkIdType>(1, fiberCount / 20);
+  for (vtkIdType f = 0; f < fiberCount; ++f)
   {
     if (f % progressStep == 0)
     {
-      this->UpdateProgress(static_cast<double>(f) / static_cast<double>(fibers.size()));
+      this->UpdateProgress(static_cast<double>(f) / static_cast<double>(fiberCount));
       if (this->CheckAbort())
       {
         break;
       }
     }
-    const vtkIdType cell = fibers[f];
+    const vtkIdType cell = fibers.cells[static_cast<std::size_t>(f)];
     input->GetCellPoints(cell, ids);
     const vtkIdType n = ids->GetNumberOfIds();
     fiberPoints.resize(static_cast<size_t>(3 * n));
-    lines->InsertNextCell(n);
+    arrays.lines->InsertNextCell(n);
     for (vtkIdType i = 0; i < n; ++i)
     {
       input->GetPoint(ids->GetId(i), &fiberPoints[3 * i]);
-      points->SetPoint(next + i, &fiberPoints[3 * i]);
-      outPD->CopyData(input->GetPointData(), ids->GetId(i), next + i);
-      originalPointIds->SetValue(next + i, ids->GetId(i));
-      lines->InsertCellPoint(next + i);
+      arrays.points->SetPoint(next + i, &fiberPoints[3 * i]);
+      outPD->CopyData(inPD, ids->GetId(i), next + i);
+      arrays.originalPointIds->SetValue(next + i, ids->GetId(i));
+      arrays.lines->InsertCellPoint(next + i);
     }
-    outCD->CopyData(input->GetCellData(), cell, static_cast<vtkIdType>(f));
-    originalCellIds->SetValue(static_cast<vtkIdType>(f), cell);
-
-    if (this->ComputeTangents)
+    outCD->CopyData(input->GetCellData(), cell, f);
+    arrays.originalCellIds->SetValue(f, cell);
+    if (arrays.withTangents)
     {
-      FiberTangents(fiberPoints, n, tangents->GetPointer(3 * next));
+      FiberTangents(fiberPoints, n, arrays.tangents->GetPointer(3 * next));
     }
-    if (this->ComputeFiberIds)
+    if (arrays.withFiberIds)
     {
-      const auto id = static_cast<unsigned long long>(f);
-      float* out = fiberIds->GetPointer(3 * next);
-      for (vtkIdType i = 0; i < n; ++i)
-      {
-        out[3 * i + 0] = static_cast<float>(id & 0xffffu);
-        out[3 * i + 1] = static_cast<float>((id >> 16) & 0xffffu);
-        // Indices above 2^24 would lose exactness in a float: no fiber is that long.
-        out[3 * i + 2] = static_cast<float>(std::min<vtkIdType>(i, (1 << 24) - 1));
-        if (i > 0)
-        {
-          segmentLengths.push_back(Distance(&fiberPoints[3 * (i - 1)], &fiberPoints[3 * i]));
-        }
-      }
+      WriteFiberIds(arrays, static_cast<std::size_t>(f), fiberPoints, next, n);
     }
     next += n;
   }
-  points->SetNumberOfPoints(next);
-
-  output->SetPoints(points);
-  output->SetLines(lines);
-  // The copied attributes must not steer the mapper: input normals would switch VTK's own
-  // lighting on, input tangents would become its "tangentMC" attribute.
-  outPD->SetActiveAttribute(-1, vtkDataSetAttributes::NORMALS);
-  outPD->SetActiveAttribute(-1, vtkDataSetAttributes::TANGENTS);
-  outPD->AddArray(originalPointIds);
-  outCD->AddArray(originalCellIds);
-  if (this->ComputeTangents)
-  {
-    outPD->AddArray(tangents);
-  }
-  if (this->ComputeFiberIds)
-  {
-    outPD->AddArray(fiberIds);
-    // A low percentile rather than the minimum: one duplicated point must not make every
-    // segment of the data count as a neighbour.
-    double typical = 0.0;
-    if (!segmentLengths.empty())
-    {
-      auto nth = segmentLengths.begin() + static_cast<std::ptrdiff_t>(segmentLengths.size() / 10);
-      std::nth_element(segmentLengths.begin(), nth, segmentLengths.end());
-      typical = *nth;
-    }
-    vtkNew<vtkDoubleArray> length;
-    length->SetName(SegmentLengthArrayName());
-    length->InsertNextValue(typical);
-    output->GetFieldData()->AddArray(length);
-  }
+  Finish(arrays, next, output);
   this->UpdateProgress(1.0);
   return 1;
 }
