@@ -330,7 +330,7 @@ bool Loader::LoadOffsets(const Planned& plan, Tractogram& out, std::string& erro
     return this->Fail(error, "not enough memory for " + std::to_string(N + 1) + " offsets");
   out.offsets.Resize(N + 1);
   std::uint64_t* offsets = out.offsets.Data();
-  if (plan.type.type == TractValueType::UInt64)
+  if (plan.type.type == TractValueType::UInt64 && n > 0) // (an empty file maps to null)
     std::memcpy(offsets, data, n * 8);
   else
     for (std::size_t i = 0; i < n; ++i)
