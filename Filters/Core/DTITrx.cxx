@@ -72,6 +72,14 @@ private:
     error = this->Name + ": " + text;
     return false;
   }
+  struct Plans
+  {
+    Planned positions, offsets;
+    std::vector<Planned> dpv, dps, groups;
+  };
+  bool PlanRoot(const Item& item, Plans& plans, std::string& error);
+  bool PlanAll(const std::vector<Item>& items, const Item* header, Plans& plans,
+    std::string& error);
   bool ReadHeader(const Item& item, Tractogram& out, std::string& error);
   bool ReadReference(const json::Value& header, Tractogram& out, std::string& error);
   /// `tuples` AnyCount: whatever the size holds. `rule`, when set, says what the name must be,
@@ -385,65 +393,54 @@ bool Loader::LoadGroup(const Planned& plan, Tractogram& out, std::string& error)
   return this->Progress(plan.item->size, error);
 }
 
-bool Loader::Build(const std::vector<Item>& items, Tractogram& out, std::string& error)
+bool Loader::PlanRoot(const Item& item, Plans& plans, std::string& error)
 {
-  out = Tractogram();
-  const Item* header = nullptr;
-  for (const Item& item : items)
-    if (item.path == "header.json")
-      header = &item;
-  if (!header)
-    return this->Fail(error, "no header.json (not a .trx)");
-  if (!this->ReadHeader(*header, out, error))
-    return false;
-  // Every entry's size against the header before anything is allocated.
-  Planned positions, offsets;
-  std::vector<Planned> dpv, dps, groups;
+  const std::string& p = item.path;
+  const bool isPositions = p[0] == 'p';
+  Planned& target = isPositions ? plans.positions : plans.offsets;
+  if (target.item)
+    return this->Fail(error, "two " + std::string(isPositions ? "positions" : "offsets") +
+        " entries (" + target.item->path + ", " + p + ")");
+  if (isPositions)
+    return this->Plan(item, this->Vertices, "NB_VERTICES", target, error,
+      "positions must be positions.3.float16, .float32 or .float64",
+      [](const Planned& q) { return q.components == 3 && !IsInteger(q.type.type); });
+  // N or N + 1 entries: the size decides which.
+  const auto isOffsets = [](const Planned& q) {
+    return q.components == 1 &&
+      (q.type.type == TractValueType::UInt32 || q.type.type == TractValueType::UInt64);
+  };
+  const std::uint64_t width = p.size() > 6 && p.compare(p.size() - 6, 6, "uint32") == 0 ? 4 : 8;
+  const bool withEnd = item.size / width != this->Streamlines;
+  return this->Plan(item, this->Streamlines + (withEnd ? 1 : 0),
+    withEnd ? "NB_STREAMLINES + 1" : "NB_STREAMLINES", target, error,
+    "offsets must be offsets.uint32 or offsets.uint64", isOffsets);
+}
+
+bool Loader::PlanAll(const std::vector<Item>& items, const Item* header, Plans& plans,
+  std::string& error)
+{
   bool warnedDpg = false;
   std::set<std::string> seen;
   for (const Item& item : items)
   {
-    if (!seen.insert(item.path).second)
-      return this->Fail(error, "two entries named " + item.path);
     const std::string& p = item.path;
+    if (!seen.insert(p).second)
+      return this->Fail(error, "two entries named " + p);
     const std::size_t slash = p.find('/');
     const std::string folder = slash == std::string::npos ? "" : p.substr(0, slash);
     const bool nested = slash != std::string::npos && p.find('/', slash + 1) != std::string::npos;
-    Planned plan;
     if (&item == header)
       continue;
     if (folder.empty() && (p.rfind("positions.", 0) == 0 || p.rfind("offsets.", 0) == 0))
     {
-      const bool isPositions = p[0] == 'p';
-      Planned& target = isPositions ? positions : offsets;
-      if (target.item)
-        return this->Fail(error, "two " + std::string(isPositions ? "positions" : "offsets") +
-            " entries (" + target.item->path + ", " + p + ")");
-      if (isPositions)
-      {
-        if (!this->Plan(item, this->Vertices, "NB_VERTICES", target, error,
-              "positions must be positions.3.float16, .float32 or .float64",
-              [](const Planned& q) { return q.components == 3 && !IsInteger(q.type.type); }))
-          return false;
-      }
-      else
-      {
-        // N or N + 1 entries: the size decides which.
-        const auto isOffsets = [](const Planned& q) {
-          return q.components == 1 &&
-            (q.type.type == TractValueType::UInt32 || q.type.type == TractValueType::UInt64);
-        };
-        const std::uint64_t width = p.size() > 6 && p.compare(p.size() - 6, 6, "uint32") == 0 ? 4 : 8;
-        const bool withEnd = item.size / width != this->Streamlines;
-        if (!this->Plan(item, this->Streamlines + (withEnd ? 1 : 0),
-              withEnd ? "NB_STREAMLINES + 1" : "NB_STREAMLINES", target, error,
-              "offsets must be offsets.uint32 or offsets.uint64", isOffsets))
-          return false;
-      }
+      if (!this->PlanRoot(item, plans, error))
+        return false;
     }
     else if ((folder == "dpv" || folder == "dps" || folder == "groups") && !nested)
     {
       const bool group = folder == "groups";
+      Planned plan;
       if (!this->Plan(item, folder == "dpv" ? this->Vertices : group ? AnyCount : this->Streamlines,
             folder == "dpv" ? "NB_VERTICES" : "NB_STREAMLINES", plan, error,
             group ? "a group must be groups/NAME.uint32" : nullptr,
@@ -451,7 +448,7 @@ bool Loader::Build(const std::vector<Item>& items, Tractogram& out, std::string&
               return q.components == 1 && q.type.type == TractValueType::UInt32;
             } : nullptr))
         return false;
-      (folder == "dpv" ? dpv : folder == "dps" ? dps : groups).push_back(plan);
+      (folder == "dpv" ? plans.dpv : folder == "dps" ? plans.dps : plans.groups).push_back(plan);
     }
     else if (folder == "dpg")
     {
@@ -462,39 +459,52 @@ bool Loader::Build(const std::vector<Item>& items, Tractogram& out, std::string&
     else
       this->Warn("entry " + p + " is not part of the .trx layout; ignored");
   }
-  if (!positions.item || !offsets.item)
-    return this->Fail(error, std::string("no ") + (positions.item ? "offsets" : "positions") +
+  if (!plans.positions.item || !plans.offsets.item)
+    return this->Fail(error, std::string("no ") + (plans.positions.item ? "offsets" : "positions") +
         " entry (a .trx needs positions.3.<dtype> and offsets.<uint32|uint64>)");
+  return true;
+}
+
+bool Loader::Build(const std::vector<Item>& items, Tractogram& out, std::string& error)
+{
+  out = Tractogram();
+  const Item* header = nullptr;
+  for (const Item& item : items)
+    if (item.path == "header.json")
+      header = &item;
+  if (!header)
+    return this->Fail(error, "no header.json (not a .trx)");
+  Plans plans; // every entry's size against the header before anything is allocated
+  if (!this->ReadHeader(*header, out, error) || !this->PlanAll(items, header, plans, error))
+    return false;
   // What the output will take, against the caller's limit (and the budget).
   double bytes = (this->Streamlines + 1.0) * 8;
   std::uint64_t input = 0;
-  for (const std::vector<Planned>* list : { &dpv, &dps, &groups })
+  for (const std::vector<Planned>* list : { &plans.dpv, &plans.dps, &plans.groups })
     for (const Planned& plan : *list)
       bytes += (plan.type.half ? 2.0 : 1.0) * plan.item->size, input += plan.item->size;
-  bytes += (positions.type.half ? 2.0 : 1.0) * positions.item->size;
-  this->Total = input + positions.item->size + offsets.item->size;
+  bytes += (plans.positions.type.half ? 2.0 : 1.0) * plans.positions.item->size;
+  this->Total = input + plans.positions.item->size + plans.offsets.item->size;
   if (this->Options.memoryLimit && bytes > this->Options.memoryLimit)
-    return this->Fail(error, "the tractogram needs " + FormatBytes(bytes) + " of memory, more than the " +
+    return this->Fail(error, "the tractogram needs " + FormatBytes(bytes) +
+        " of memory, more than the " +
         FormatBytes(static_cast<double>(this->Options.memoryLimit)) + " allowed");
   std::string why;
   if (!FitsMemoryBudget(bytes, this->Name, why))
     return this->Fail(error, why);
-  if (!this->LoadOffsets(offsets, out, error) || !this->Load(positions, out.positions, true, error))
+  if (!this->LoadOffsets(plans.offsets, out, error) ||
+    !this->Load(plans.positions, out.positions, true, error))
     return false;
   out.positions.name = "Points";
-  for (const Planned& plan : dpv)
-  {
-    out.pointData.emplace_back();
-    if (!this->Load(plan, out.pointData.back(), false, error))
-      return false;
-  }
-  for (const Planned& plan : dps)
-  {
-    out.cellData.emplace_back();
-    if (!this->Load(plan, out.cellData.back(), false, error))
-      return false;
-  }
-  for (const Planned& plan : groups)
+  for (const auto& [list, arrays] : { std::make_pair(&plans.dpv, &out.pointData),
+         std::make_pair(&plans.dps, &out.cellData) })
+    for (const Planned& plan : *list)
+    {
+      arrays->emplace_back();
+      if (!this->Load(plan, arrays->back(), false, error))
+        return false;
+    }
+  for (const Planned& plan : plans.groups)
     if (!this->LoadGroup(plan, out, error))
       return false;
   return true;
