@@ -32,10 +32,13 @@ std::size_t SizeOf(TractValueType type)
 std::string TractogramFormatOf(const std::string& path)
 {
   struct stat info;
+  // A directory with a header.json is a .trx whatever its name; another directory is named by
+  // its extension, so that opening it says it is a directory.
   if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
   {
     std::ifstream header(path + "/header.json");
-    return header ? "trx" : "";
+    if (header)
+      return "trx";
   }
   const std::size_t dot = path.find_last_of('.');
   const std::size_t slash = path.find_last_of('/');
