@@ -37,6 +37,7 @@ vtk_module_add_module(DTIFibers::Representations
   PRIVATE_CLASSES
     vtkDTILineShadowMap
   SOURCES
+    vtkDTIIlluminatedLinesMapperShadows.cxx # the mapper's shadow map half
     ${shader_sources}
   PRIVATE_HEADERS
     ${shader_headers})

@@ -36,6 +36,7 @@
 #include <array>
 
 class vtkDTILineShadowMap;
+class vtkOpenGLRenderWindow;
 
 class DTIFIBERSREPRESENTATIONS_EXPORT vtkDTIIlluminatedLinesMapper : public vtkOpenGLPolyDataMapper
 {
@@ -133,6 +134,14 @@ private:
   /// Re-renders the shadow map if something it depends on changed; false if it cannot.
   bool UpdateShadowMap(vtkRenderer* ren, vtkActor* actor);
   void ShadowsFailed(const std::string& why);
+  // UpdateShadowMap's stages (vtkDTIIlluminatedLinesMapperShadows.cxx):
+  /// ShadowMapSize within the GL's texture limit and the memory budget (warns once each).
+  int ShadowMapSizeFor(vtkOpenGLRenderWindow* renWin);
+  /// ModelToLight for the light's view of the bounding sphere (center, radius).
+  void ComputeModelToLight(vtkActor* actor, const double center[3], double radius);
+  /// The lines' width in map texels (and SelfReach) for a `size` map of that sphere.
+  double ShadowLineWidthFor(
+    vtkRenderer* ren, vtkActor* actor, const double center[3], double radius, int size);
 
   bool LineLighting = true;
   bool TangentColoring = false;
