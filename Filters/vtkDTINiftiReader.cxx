@@ -33,13 +33,8 @@ vtkStandardNewMacro(vtkDTINiftiReader);
 
 namespace nii = dti::nifti;
 
-namespace
-{
-using dtivtk::nrrdio::ForBlocks;
-using dtivtk::nrrdio::NonFiniteCounter;
-
 // Everything decided from the header, before the values are read.
-struct Plan
+struct vtkDTINiftiReaderPlan
 {
   nii::Header header;
   Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
@@ -56,6 +51,12 @@ struct Plan
   bool IsTensor() const { return this->choice.layout != nii::Layout::NotTensor; }
 };
 
+namespace
+{
+using dtivtk::nrrdio::ForBlocks;
+using dtivtk::nrrdio::NonFiniteCounter;
+using Plan = vtkDTINiftiReaderPlan;
+
 // Q of D_out = Q D Q^T: the frame's rotation into world, then into the voxel axes for
 // VOXEL_SPACE output.
 void SetValueRotation(Plan& plan, bool ras)
@@ -68,8 +69,8 @@ void SetValueRotation(Plan& plan, bool ras)
   }
 }
 
-bool MakePlan(const std::string& path, int layout, int frame, bool ras, Plan& plan,
-  std::string& error)
+bool MakePlan(
+  const std::string& path, int layout, int frame, bool ras, Plan& plan, std::string& error)
 {
   plan = Plan();
   nii::Image image;
@@ -155,87 +156,111 @@ bool OpenEigenSet(const Plan& plan, double budget, std::unique_ptr<nii::Image> (
 }
 
 // Converts the tensors into `values` (9 a voxel) and `mask`; false when aborted.
-template <class T>
+template<class T>
 bool ConvertTensors(const Plan& plan, const nii::Image& file, const nii::Image* v[3],
   const nii::Image* l[3], T* values, T* mask, unsigned char* flags, NonFiniteCounter& bad,
   vtkAlgorithm* algorithm)
 {
   const Eigen::Matrix3d& q = plan.valueRotation;
   const bool eigen = plan.choice.layout == nii::Layout::EigenSet;
-  return ForBlocks(algorithm, plan.voxels, [&](vtkIdType begin, vtkIdType end) {
-    vtkIdType& badHere = bad.counts.Local();
-    for (vtkIdType p = begin; p < end; ++p)
+  return ForBlocks(algorithm, plan.voxels,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      const std::uint64_t voxel = static_cast<std::uint64_t>(p);
-      const dti::Tensor d =
-        eigen ? nii::EigenSetTensor(v, l, voxel) : nii::FileTensor(file, plan.choice.layout, voxel);
-      const dti::Tensor out = q * d * q.transpose();
-      T* o = values + 9 * p;
-      bool finite = d.allFinite();
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-        {
-          o[3 * r + c] = static_cast<T>(out(r, c));
-          finite = finite && std::isfinite(o[3 * r + c]);
-        }
-      if (!finite)
+      vtkIdType& badHere = bad.counts.Local();
+      for (vtkIdType p = begin; p < end; ++p)
       {
-        ++badHere;
-        std::fill(o, o + 9, T(0));
+        const std::uint64_t voxel = static_cast<std::uint64_t>(p);
+        const dti::Tensor d = eigen ? nii::EigenSetTensor(v, l, voxel)
+                                    : nii::FileTensor(file, plan.choice.layout, voxel);
+        const dti::Tensor out = q * d * q.transpose();
+        T* o = values + 9 * p;
+        bool finite = d.allFinite();
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c)
+          {
+            o[3 * r + c] = static_cast<T>(out(r, c));
+            finite = finite && std::isfinite(o[3 * r + c]);
+          }
+        if (!finite)
+        {
+          ++badHere;
+          std::fill(o, o + 9, T(0));
+        }
+        if (flags)
+          flags[p] = finite ? 0 : 1;
+        mask[p] = finite && !(d.array() == 0).all() ? T(1) : T(0);
       }
-      if (flags)
-        flags[p] = finite ? 0 : 1;
-      mask[p] = finite && !(d.array() == 0).all() ? T(1) : T(0);
-    }
-  });
+    });
 }
 
 // Copies every volume of the file as a component of `values` (file type T, or the scaled
 // values in T); non-finite voxels counted, and zeroed and flagged when `flags`.
-template <class T, class Stored>
+template<class T, class Stored>
 bool CopyScalars(const Plan& plan, const nii::Image& file, bool scaled, T* values,
   unsigned char* flags, NonFiniteCounter& bad, vtkAlgorithm* algorithm)
 {
   const std::uint64_t n = plan.perVoxel;
-  return ForBlocks(algorithm, plan.voxels, [&](vtkIdType begin, vtkIdType end) {
-    vtkIdType& badHere = bad.counts.Local();
-    for (vtkIdType p = begin; p < end; ++p)
+  return ForBlocks(algorithm, plan.voxels,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      T* o = values + n * static_cast<std::uint64_t>(p);
-      bool finite = true;
-      for (std::uint64_t c = 0; c < n; ++c)
+      vtkIdType& badHere = bad.counts.Local();
+      for (vtkIdType p = begin; p < end; ++p)
       {
-        o[c] = scaled ? static_cast<T>(file.Value(static_cast<std::uint64_t>(p), c))
-                      : static_cast<T>(file.RawAs<Stored>(static_cast<std::uint64_t>(p), c));
-        finite = finite && std::isfinite(static_cast<double>(o[c]));
-      }
-      if (!finite)
-      {
-        ++badHere;
+        T* o = values + n * static_cast<std::uint64_t>(p);
+        bool finite = true;
+        for (std::uint64_t c = 0; c < n; ++c)
+        {
+          o[c] = scaled ? static_cast<T>(file.Value(static_cast<std::uint64_t>(p), c))
+                        : static_cast<T>(file.RawAs<Stored>(static_cast<std::uint64_t>(p), c));
+          finite = finite && std::isfinite(static_cast<double>(o[c]));
+        }
+        if (!finite)
+        {
+          ++badHere;
+          if (flags)
+            std::fill(o, o + n, T(0));
+        }
         if (flags)
-          std::fill(o, o + n, T(0));
+          flags[p] = finite ? 0 : 1;
       }
-      if (flags)
-        flags[p] = finite ? 0 : 1;
-    }
-  });
+    });
 }
 
-template <class Work>
+template<class Work>
 void DispatchStored(int datatype, Work&& work)
 {
   switch (datatype)
   {
-    case nii::UInt8: work(static_cast<unsigned char*>(nullptr)); break;
-    case nii::Int8: work(static_cast<signed char*>(nullptr)); break;
-    case nii::Int16: work(static_cast<std::int16_t*>(nullptr)); break;
-    case nii::UInt16: work(static_cast<std::uint16_t*>(nullptr)); break;
-    case nii::Int32: work(static_cast<std::int32_t*>(nullptr)); break;
-    case nii::UInt32: work(static_cast<std::uint32_t*>(nullptr)); break;
-    case nii::Int64: work(static_cast<long long*>(nullptr)); break;
-    case nii::UInt64: work(static_cast<unsigned long long*>(nullptr)); break;
-    case nii::Float32: work(static_cast<float*>(nullptr)); break;
-    default: work(static_cast<double*>(nullptr)); break;
+    case nii::UInt8:
+      work(static_cast<unsigned char*>(nullptr));
+      break;
+    case nii::Int8:
+      work(static_cast<signed char*>(nullptr));
+      break;
+    case nii::Int16:
+      work(static_cast<std::int16_t*>(nullptr));
+      break;
+    case nii::UInt16:
+      work(static_cast<std::uint16_t*>(nullptr));
+      break;
+    case nii::Int32:
+      work(static_cast<std::int32_t*>(nullptr));
+      break;
+    case nii::UInt32:
+      work(static_cast<std::uint32_t*>(nullptr));
+      break;
+    case nii::Int64:
+      work(static_cast<long long*>(nullptr));
+      break;
+    case nii::UInt64:
+      work(static_cast<unsigned long long*>(nullptr));
+      break;
+    case nii::Float32:
+      work(static_cast<float*>(nullptr));
+      break;
+    default:
+      work(static_cast<double*>(nullptr));
+      break;
   }
 }
 
@@ -251,23 +276,26 @@ vtkSmartPointer<vtkDataArray> ReadScalars(const Plan& plan, const nii::Image& fi
 {
   vtkSmartPointer<vtkDataArray> result;
   const bool scaled = file.HasScaling();
-  DispatchStored(plan.header.datatype, [&](auto* tag) {
-    using Stored = std::remove_pointer_t<decltype(tag)>;
-    auto fill = [&](auto array) {
-      using T = typename std::remove_pointer_t<decltype(array.GetPointer())>::ValueType;
-      array->SetNumberOfComponents(static_cast<int>(plan.perVoxel));
-      dtivtk::AllocateTuples(array.GetPointer(), static_cast<vtkIdType>(plan.voxels));
-      completed = CopyScalars<T, Stored>(
-        plan, file, scaled, array->GetPointer(0), flags, bad, algorithm);
-      result = array;
-    };
-    if (!scaled)
-      fill(vtkSmartPointer<vtkAOSDataArrayTemplate<Stored>>::New());
-    else if (WideType(plan.header.datatype))
-      fill(vtkSmartPointer<vtkAOSDataArrayTemplate<double>>::New());
-    else
-      fill(vtkSmartPointer<vtkAOSDataArrayTemplate<float>>::New());
-  });
+  DispatchStored(plan.header.datatype,
+    [&](auto* tag)
+    {
+      using Stored = std::remove_pointer_t<decltype(tag)>;
+      auto fill = [&](auto array)
+      {
+        using T = typename std::remove_pointer_t<decltype(array.GetPointer())>::ValueType;
+        array->SetNumberOfComponents(static_cast<int>(plan.perVoxel));
+        dtivtk::AllocateTuples(array.GetPointer(), static_cast<vtkIdType>(plan.voxels));
+        completed =
+          CopyScalars<T, Stored>(plan, file, scaled, array->GetPointer(0), flags, bad, algorithm);
+        result = array;
+      };
+      if (!scaled)
+        fill(vtkSmartPointer<vtkAOSDataArrayTemplate<Stored>>::New());
+      else if (WideType(plan.header.datatype))
+        fill(vtkSmartPointer<vtkAOSDataArrayTemplate<double>>::New());
+      else
+        fill(vtkSmartPointer<vtkAOSDataArrayTemplate<float>>::New());
+    });
   result->SetName("ImageScalars");
   return result;
 }
@@ -385,8 +413,8 @@ int vtkDTINiftiReader::RequestInformation(
   }
   Plan plan;
   std::string error;
-  if (!MakePlan(this->FileName, this->TensorLayout, this->TensorFrame,
-        this->OutputSpace == RAS, plan, error))
+  if (!MakePlan(this->FileName, this->TensorLayout, this->TensorFrame, this->OutputSpace == RAS,
+        plan, error))
   {
     vtkErrorMacro("Cannot read the NIfTI file '" << this->FileName << "': " << error << ".");
     this->SetErrorCode(vtkErrorCode::FileFormatError);
@@ -405,6 +433,107 @@ int vtkDTINiftiReader::RequestInformation(
   return 1;
 }
 
+namespace
+{
+// The values a read holds at its peak: the output arrays, the NonFiniteSample flags, and for
+// .nii.gz the decompressed values (a .nii is mapped: its pages belong to the page cache). A
+// dtifit set: the _V1 file is what the plan measured, with its five siblings 4 times as many
+// values (3 + 3 + 3 + 1 + 1 + 1 against 3).
+double PeakBytes(const Plan& plan, bool replace)
+{
+  const int fileBytes = nii::BytesPerValue(plan.header.datatype);
+  const double voxels = static_cast<double>(plan.voxels);
+  const double values = voxels * static_cast<double>(plan.perVoxel) * fileBytes *
+    (plan.choice.layout == nii::Layout::EigenSet ? 4 : 1);
+  const bool wide =
+    plan.header.datatype == nii::Float64 || (!plan.IsTensor() && WideType(plan.header.datatype));
+  const double output = plan.IsTensor()
+    ? voxels * 10.0 * (plan.header.datatype == nii::Float64 ? 8 : 4)
+    : voxels * static_cast<double>(plan.perVoxel) * std::max(wide ? 8 : 4, fileBytes);
+  return output + (replace ? voxels : 0) + (plan.compressed ? values : 0);
+}
+
+// The tensors ("Tensors", "Mask") or the scalars of the files into `image`; false when the user
+// aborted; throws std::bad_alloc when an array cannot be allocated.
+bool FillArrays(const Plan& plan, const nii::Image& file, const std::unique_ptr<nii::Image> (&v)[3],
+  const std::unique_ptr<nii::Image> (&l)[3], unsigned char* flags, NonFiniteCounter& bad,
+  vtkAlgorithm* algorithm, vtkImageData* image)
+{
+  const vtkIdType points = static_cast<vtkIdType>(plan.voxels);
+  bool completed = true;
+  if (!plan.IsTensor())
+  {
+    image->GetPointData()->SetScalars(ReadScalars(plan, file, flags, bad, algorithm, completed));
+    return completed;
+  }
+  const nii::Image* vectors[3] = { v[0].get(), v[1].get(), v[2].get() };
+  const nii::Image* values[3] = { l[0].get(), l[1].get(), l[2].get() };
+  auto convert = [&](auto tensors, auto mask)
+  {
+    tensors->SetName(dtivtk::kTensors);
+    tensors->SetNumberOfComponents(9);
+    dtivtk::AllocateTuples(tensors.GetPointer(), points);
+    mask->SetName("Mask");
+    dtivtk::AllocateTuples(mask.GetPointer(), points);
+    completed = ConvertTensors(plan, file, vectors, values, tensors->GetPointer(0),
+      mask->GetPointer(0), flags, bad, algorithm);
+    image->GetPointData()->SetTensors(tensors);
+    image->GetPointData()->AddArray(mask);
+  };
+  if (plan.header.datatype == nii::Float64)
+    convert(vtkSmartPointer<vtkDoubleArray>::New(), vtkSmartPointer<vtkDoubleArray>::New());
+  else
+    convert(vtkSmartPointer<vtkFloatArray>::New(), vtkSmartPointer<vtkFloatArray>::New());
+  return completed;
+}
+} // namespace
+
+bool vtkDTINiftiReader::ReadFiles(const Plan& plan, nii::Image& file,
+  std::unique_ptr<nii::Image> (&v)[3], std::unique_ptr<nii::Image> (&l)[3])
+{
+  const std::string name = this->FileName;
+  std::string error;
+  std::ostringstream what;
+  what << "reading " << plan.dims[0] << " x " << plan.dims[1] << " x " << plan.dims[2] << " x "
+       << plan.perVoxel << " values (decompressed file and output arrays)";
+  if (!dtivtk::FitsMemoryBudget(
+        PeakBytes(plan, this->NonFiniteSamples == REPLACE_WITH_ZERO), what.str(), error))
+  {
+    vtkErrorMacro("Cannot read the NIfTI file '" << name << "': " << error
+                                                 << ". Expected a file that fits in memory.");
+    this->SetErrorCode(vtkErrorCode::OutOfDiskSpaceError);
+    return false;
+  }
+  const double budget = static_cast<double>(dtivtk::MemoryBudget());
+  const bool eigen = plan.choice.layout == nii::Layout::EigenSet;
+  if (eigen ? !OpenEigenSet(plan, budget, v, l, error) : !file.ReadValues(name, budget, error))
+  {
+    vtkErrorMacro("Cannot read " << (eigen ? "the dtifit set of '" : "the NIfTI file '") << name
+                                 << "': " << error << ".");
+    this->SetErrorCode(vtkErrorCode::FileFormatError);
+    return false;
+  }
+  return true;
+}
+
+void vtkDTINiftiReader::CheckGuess(Plan& plan, const nii::Image& file)
+{
+  if (plan.choice.assumed && this->TensorLayout == 0)
+  {
+    // The header's guess checked against the values (DTINiftiTensors.h); the panel's line too.
+    nii::CheckGuessAgainstValues(file, static_cast<nii::Frame>(this->TensorFrame), plan.choice);
+    SetValueRotation(plan, this->OutputSpace == RAS);
+    this->LayoutInformation = Describe(plan);
+    this->CheckedInformation = this->LayoutInformation;
+    this->CheckedAt = this->GetMTime();
+    vtkWarningMacro("'" << this->FileName << "': " << plan.choice.reason);
+  }
+  if (!plan.matrixWarning.empty())
+  {
+    vtkWarningMacro("'" << this->FileName << "': " << plan.matrixWarning << ".");
+  }
+}
+
 int vtkDTINiftiReader::RequestData(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
@@ -420,141 +549,75 @@ int vtkDTINiftiReader::RequestData(
     return 1; // RequestInformation or an earlier RequestData said why
   }
   this->UpdateProgress(0.0);
-  auto fail = [this](const std::string& what, unsigned long code) {
-    vtkErrorMacro(<< what);
-    this->SetErrorCode(code);
-    this->DataFailedAt = this->GetMTime();
-    return 1;
-  };
   const std::string name = this->FileName;
   const bool ras = this->OutputSpace == RAS;
+  const bool replace = this->NonFiniteSamples == REPLACE_WITH_ZERO;
   Plan plan; // the file is interpreted again: it may have changed since RequestInformation
   std::string error;
+  nii::Image file;
+  std::unique_ptr<nii::Image> v[3], l[3];
   if (!MakePlan(name, this->TensorLayout, this->TensorFrame, ras, plan, error))
   {
-    return fail("Cannot read the NIfTI file '" + name + "': " + error + ".",
-      vtkErrorCode::FileFormatError);
+    vtkErrorMacro("Cannot read the NIfTI file '" << name << "': " << error << ".");
+    this->SetErrorCode(vtkErrorCode::FileFormatError);
+    this->DataFailedAt = this->GetMTime();
+    return 1;
   }
-  const bool tensor = plan.IsTensor();
-  const bool replace = this->NonFiniteSamples == REPLACE_WITH_ZERO;
-  // The peak: the output arrays, the flags, and for .nii.gz the decompressed values (a .nii is
-  // mapped: its pages belong to the page cache). A dtifit set: V1 is what MakePlan measured,
-  // the five siblings are about as large together (3 + 3 + 1 + 1 + 1 values against 3).
-  const double valueBytes = static_cast<double>(plan.voxels * plan.perVoxel) *
-    nii::BytesPerValue(plan.header.datatype) * (plan.choice.layout == nii::Layout::EigenSet ? 4 : 1);
-  const int outBytes = plan.header.datatype == nii::Float64 || (!tensor && WideType(plan.header.datatype)) ? 8 : 4;
-  const double outputBytes = static_cast<double>(plan.voxels) *
-    (tensor ? 10.0 * (plan.header.datatype == nii::Float64 ? 8 : 4)
-            : static_cast<double>(plan.perVoxel) * std::max(outBytes, nii::BytesPerValue(plan.header.datatype)));
-  const double needed = outputBytes + (replace ? plan.voxels : 0) + (plan.compressed ? valueBytes : 0);
-  std::ostringstream what;
-  what << "reading " << plan.dims[0] << " x " << plan.dims[1] << " x " << plan.dims[2] << " x "
-       << plan.perVoxel << " values (decompressed file and output arrays)";
-  if (!dtivtk::FitsMemoryBudget(needed, what.str(), error))
+  if (!this->ReadFiles(plan, file, v, l))
   {
-    return fail("Cannot read the NIfTI file '" + name + "': " + error +
-        ". Expected a file that fits in memory.",
-      vtkErrorCode::OutOfDiskSpaceError);
-  }
-  const double budget = static_cast<double>(dtivtk::MemoryBudget());
-  nii::Image file;
-  std::unique_ptr<nii::Image> vImages[3], lImages[3];
-  if (plan.choice.layout == nii::Layout::EigenSet)
-  {
-    if (!OpenEigenSet(plan, budget, vImages, lImages, error))
-      return fail("Cannot read the dtifit set of '" + name + "': " + error + ".",
-        vtkErrorCode::FileFormatError);
-  }
-  else if (!file.ReadValues(name, budget, error))
-  {
-    return fail("Cannot read the NIfTI file '" + name + "': " + error + ".",
-      vtkErrorCode::FileFormatError);
+    this->DataFailedAt = this->GetMTime();
+    return 1;
   }
   this->UpdateProgress(0.2);
-  if (plan.choice.assumed && this->TensorLayout == 0)
-  {
-    // The header's guess checked against the values (DTINiftiTensors.h); the panel's line too.
-    nii::CheckGuessAgainstValues(file, static_cast<nii::Frame>(this->TensorFrame), plan.choice);
-    SetValueRotation(plan, ras);
-    this->LayoutInformation = Describe(plan);
-    this->CheckedInformation = this->LayoutInformation;
-    this->CheckedAt = this->GetMTime();
-    vtkWarningMacro("'" << name << "': " << plan.choice.reason);
-  }
-  if (!plan.matrixWarning.empty())
-  {
-    vtkWarningMacro("'" << name << "': " << plan.matrixWarning << ".");
-  }
+  this->CheckGuess(plan, file);
 
   vtkNew<vtkImageData> image;
   image->SetExtent(0, plan.dims[0] - 1, 0, plan.dims[1] - 1, 0, plan.dims[2] - 1);
   image->SetOrigin(plan.origin);
   image->SetSpacing(plan.spacing);
   image->SetDirectionMatrix(plan.direction);
-  const vtkIdType points = static_cast<vtkIdType>(plan.voxels);
   NonFiniteCounter bad;
   bool completed = true;
-  vtkSmartPointer<vtkUnsignedCharArray> flags;
+  vtkNew<vtkUnsignedCharArray> flags;
   try
   {
+    flags->SetName("NonFiniteSample");
     if (replace)
-    {
-      flags = vtkSmartPointer<vtkUnsignedCharArray>::New();
-      flags->SetName("NonFiniteSample");
-      dtivtk::AllocateTuples(flags.GetPointer(), points);
-    }
-    unsigned char* flagPtr = flags ? flags->GetPointer(0) : nullptr;
-    if (tensor)
-    {
-      const nii::Image* v[3] = { vImages[0].get(), vImages[1].get(), vImages[2].get() };
-      const nii::Image* l[3] = { lImages[0].get(), lImages[1].get(), lImages[2].get() };
-      auto convert = [&](auto values, auto mask) {
-        values->SetName(dtivtk::kTensors);
-        values->SetNumberOfComponents(9);
-        dtivtk::AllocateTuples(values.GetPointer(), points);
-        mask->SetName("Mask");
-        dtivtk::AllocateTuples(mask.GetPointer(), points);
-        completed = ConvertTensors(plan, file, v, l, values->GetPointer(0), mask->GetPointer(0),
-          flagPtr, bad, this);
-        image->GetPointData()->SetTensors(values);
-        image->GetPointData()->AddArray(mask);
-      };
-      if (plan.header.datatype == nii::Float64)
-        convert(vtkSmartPointer<vtkDoubleArray>::New(), vtkSmartPointer<vtkDoubleArray>::New());
-      else
-        convert(vtkSmartPointer<vtkFloatArray>::New(), vtkSmartPointer<vtkFloatArray>::New());
-    }
-    else
-    {
-      image->GetPointData()->SetScalars(ReadScalars(plan, file, flagPtr, bad, this, completed));
-    }
+      dtivtk::AllocateTuples(flags, static_cast<vtkIdType>(plan.voxels));
+    completed =
+      FillArrays(plan, file, v, l, replace ? flags->GetPointer(0) : nullptr, bad, this, image);
   }
   catch (const std::bad_alloc&)
   {
-    return fail("Not enough memory for the " + std::to_string(points) + " voxels of '" + name +
-        "': expected a file that fits in memory.",
-      vtkErrorCode::OutOfDiskSpaceError);
+    error = "Not enough memory for the " + std::to_string(plan.voxels) + " voxels of '" + name +
+      "': expected a file that fits in memory.";
+  }
+  const vtkIdType nonFinite = error.empty() && completed ? bad.Total() : 0;
+  if (nonFinite > 0 && !replace)
+  {
+    error = "The NIfTI file '" + name + "' has NaN or Inf values (or tensors beyond the float " +
+      "range once rotated) in " + std::to_string(nonFinite) + " of " + std::to_string(plan.voxels) +
+      " voxels, expected finite values (set NonFiniteSamples to replace them with 0 instead).";
+  }
+  if (!error.empty())
+  {
+    vtkErrorMacro(<< error);
+    this->SetErrorCode(
+      nonFinite > 0 ? vtkErrorCode::FileFormatError : vtkErrorCode::OutOfDiskSpaceError);
+    this->DataFailedAt = this->GetMTime();
+    return 1;
   }
   if (!completed)
   {
     return 1; // aborted by the user: an empty output, no error
   }
-  const vtkIdType nonFinite = bad.Total();
-  if (nonFinite > 0 && !replace)
-  {
-    return fail("The NIfTI file '" + name + "' has NaN or Inf values (or tensors beyond the " +
-        "float range once rotated) in " + std::to_string(nonFinite) + " of " +
-        std::to_string(points) +
-        " voxels, expected finite values (set NonFiniteSamples to replace them with 0 instead).",
-      vtkErrorCode::FileFormatError);
-  }
   if (nonFinite > 0)
   {
-    vtkWarningMacro(<< nonFinite << " of " << points << " voxels of '" << name
+    vtkWarningMacro(<< nonFinite << " of " << plan.voxels << " voxels of '" << name
                     << "' have NaN or Inf values: they are set to 0 and marked in the point "
                        "array NonFiniteSample.");
   }
-  if (flags)
+  if (replace)
   {
     image->GetPointData()->AddArray(flags);
   }

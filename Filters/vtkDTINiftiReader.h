@@ -40,7 +40,17 @@
 
 #include <vtkImageAlgorithm.h>
 
+#include <memory>
 #include <string>
+
+namespace dti
+{
+namespace nifti
+{
+class Image;
+}
+}
+struct vtkDTINiftiReaderPlan; // what the header says (vtkDTINiftiReader.cxx)
 
 class DTIFIBERSFILTERS_EXPORT vtkDTINiftiReader : public vtkImageAlgorithm
 {
@@ -113,8 +123,17 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  /// Checks the properties and the header; false after a vtkErrorMacro.
+  /// Checks the properties; false after a vtkErrorMacro.
   bool CheckRequest();
+
+  /// Reads the values of the file (or of the dtifit set) after checking the memory budget;
+  /// false after a vtkErrorMacro and an error code.
+  bool ReadFiles(const vtkDTINiftiReaderPlan& plan, dti::nifti::Image& file,
+    std::unique_ptr<dti::nifti::Image> (&v)[3], std::unique_ptr<dti::nifti::Image> (&l)[3]);
+
+  /// Checks an assumed layout against the values and warns about the guess (and about a
+  /// matrix from pixdim alone); updates LayoutInformation.
+  void CheckGuess(vtkDTINiftiReaderPlan& plan, const dti::nifti::Image& file);
 
   char* FileName = nullptr;
   int OutputSpace = RAS;
@@ -124,8 +143,8 @@ protected:
   std::string LayoutInformation;
   std::string CheckedInformation; ///< LayoutInformation after RequestData checked a guess
   vtkMTimeType CheckedAt = 0;     ///< this->GetMTime() of that check
-  bool HeaderUsable = false;     ///< set by RequestInformation: the header passed every check
-  vtkMTimeType DataFailedAt = 0; ///< this->GetMTime() when RequestData last failed
+  bool HeaderUsable = false;      ///< set by RequestInformation: the header passed every check
+  vtkMTimeType DataFailedAt = 0;  ///< this->GetMTime() when RequestData last failed
 
 private:
   vtkDTINiftiReader(const vtkDTINiftiReader&) = delete;

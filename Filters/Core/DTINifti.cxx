@@ -23,7 +23,7 @@ namespace
 {
 constexpr std::size_t kHeaderBytes = 348;
 
-template <class T>
+template<class T>
 T Load(const unsigned char* p, bool swap)
 {
   unsigned char b[sizeof(T)];
@@ -83,7 +83,8 @@ std::uint64_t GzRead(gzFile gz, unsigned char* to, std::uint64_t n, std::string&
   std::uint64_t done = 0;
   while (done < n)
   {
-    const unsigned int piece = static_cast<unsigned int>(std::min<std::uint64_t>(n - done, 1u << 30));
+    const unsigned int piece =
+      static_cast<unsigned int>(std::min<std::uint64_t>(n - done, 1u << 30));
     const int got = gzread(gz, to + done, piece);
     if (got < 0)
     {
@@ -136,24 +137,42 @@ std::string DataTypeName(int datatype)
 {
   switch (datatype)
   {
-    case UInt8: return "uint8";
-    case Int8: return "int8";
-    case Int16: return "int16";
-    case UInt16: return "uint16";
-    case Int32: return "int32";
-    case UInt32: return "uint32";
-    case Int64: return "int64";
-    case UInt64: return "uint64";
-    case Float32: return "float32";
-    case Float64: return "float64";
-    case 1: return "binary (1 bit)";
-    case 32: return "complex64";
-    case 128: return "rgb24";
-    case 1536: return "float128";
-    case 1792: return "complex128";
-    case 2048: return "complex256";
-    case 2304: return "rgba32";
-    default: return "code " + std::to_string(datatype);
+    case UInt8:
+      return "uint8";
+    case Int8:
+      return "int8";
+    case Int16:
+      return "int16";
+    case UInt16:
+      return "uint16";
+    case Int32:
+      return "int32";
+    case UInt32:
+      return "uint32";
+    case Int64:
+      return "int64";
+    case UInt64:
+      return "uint64";
+    case Float32:
+      return "float32";
+    case Float64:
+      return "float64";
+    case 1:
+      return "binary (1 bit)";
+    case 32:
+      return "complex64";
+    case 128:
+      return "rgb24";
+    case 1536:
+      return "float128";
+    case 1792:
+      return "complex128";
+    case 2048:
+      return "complex256";
+    case 2304:
+      return "rgba32";
+    default:
+      return "code " + std::to_string(datatype);
   }
 }
 
@@ -190,8 +209,9 @@ bool ParseHeader(const unsigned char* b, std::size_t size, Header& h, std::strin
   }
   if (magic != "n+1")
   {
-    error = "its magic is '" + magic + "', expected 'n+1' (a NIfTI-1 .nii; ANALYZE 7.5 files "
-            "have no orientation and are not read)";
+    error = "its magic is '" + magic +
+      "', expected 'n+1' (a NIfTI-1 .nii; ANALYZE 7.5 files "
+      "have no orientation and are not read)";
     return false;
   }
   for (int i = 0; i < 8; ++i)
@@ -285,9 +305,12 @@ const char* MatrixSourceName(MatrixSource source)
 {
   switch (source)
   {
-    case MatrixSource::SForm: return "sform";
-    case MatrixSource::QForm: return "qform";
-    default: return "pixdim";
+    case MatrixSource::SForm:
+      return "sform";
+    case MatrixSource::QForm:
+      return "qform";
+    default:
+      return "pixdim";
   }
 }
 
@@ -312,9 +335,9 @@ Eigen::Matrix4d QFormMatrix(const Header& h)
     a = std::sqrt(a);
   }
   Eigen::Matrix3d r;
-  r << a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c),
-    2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
-    2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b;
+  r << a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c), 2 * (b * c + a * d),
+    a * a + c * c - b * b - d * d, 2 * (c * d - a * b), 2 * (b * d - a * c), 2 * (c * d + a * b),
+    a * a + d * d - c * c - b * b;
   double scale[3];
   for (int i = 0; i < 3; ++i)
     scale[i] = h.pixdim[i + 1] > 0 ? h.pixdim[i + 1] : 1.0;
@@ -329,8 +352,8 @@ Eigen::Matrix4d QFormMatrix(const Header& h)
   return m;
 }
 
-bool VoxelToWorld(const Header& h, Eigen::Matrix4d& m, MatrixSource& source,
-  std::string& warning, std::string& error)
+bool VoxelToWorld(const Header& h, Eigen::Matrix4d& m, MatrixSource& source, std::string& warning,
+  std::string& error)
 {
   warning.clear();
   m = Eigen::Matrix4d::Identity();
@@ -475,8 +498,10 @@ bool Image::ReadValues(const std::string& path, double maxBytes, std::string& er
   }
   if (static_cast<double>(total) > maxBytes)
   {
-    error = "its values need " + std::to_string(total) + " bytes once decompressed, more than "
-      "the " + Number(maxBytes) + " that are available";
+    error = "its values need " + std::to_string(total) +
+      " bytes once decompressed, more than "
+      "the " +
+      Number(maxBytes) + " that are available";
     return false;
   }
   GzPtr gz(gzopen(path.c_str(), "rb"));
@@ -491,7 +516,8 @@ bool Image::ReadValues(const std::string& path, double maxBytes, std::string& er
   std::uint64_t skipped = 0;
   while (skipped < offset && error.empty())
   {
-    const std::uint64_t n = GzRead(gz.get(), skip, std::min<std::uint64_t>(sizeof skip, offset - skipped), error);
+    const std::uint64_t n =
+      GzRead(gz.get(), skip, std::min<std::uint64_t>(sizeof skip, offset - skipped), error);
     if (n == 0)
       break;
     skipped += n;
@@ -502,7 +528,8 @@ bool Image::ReadValues(const std::string& path, double maxBytes, std::string& er
   {
     if (have == capacity)
     {
-      const std::uint64_t grown = std::min<std::uint64_t>(total, std::max<std::uint64_t>(capacity * 2, 1 << 24));
+      const std::uint64_t grown =
+        std::min<std::uint64_t>(total, std::max<std::uint64_t>(capacity * 2, 1 << 24));
       void* moved = GrowMemory(block, static_cast<std::size_t>(grown));
       if (!moved)
       {
@@ -525,11 +552,11 @@ bool Image::ReadValues(const std::string& path, double maxBytes, std::string& er
     FreeMemory(block);
     if (error.empty())
     {
-      error = longer ? "its decompressed stream is longer than vox_offset + the " +
-          std::to_string(total) + " value bytes that dim and datatype give: the header is wrong"
-                     : "it is truncated: the decompressed stream ends after " +
-          std::to_string(skipped + have) + " bytes, expected vox_offset + values = " +
-          std::to_string(offset + total);
+      error = longer
+        ? "its decompressed stream is longer than vox_offset + the " + std::to_string(total) +
+          " value bytes that dim and datatype give: the header is wrong"
+        : "it is truncated: the decompressed stream ends after " + std::to_string(skipped + have) +
+          " bytes, expected vox_offset + values = " + std::to_string(offset + total);
     }
     else
     {
@@ -550,16 +577,26 @@ double Image::Raw(std::uint64_t voxel, std::uint64_t component) const
   const bool s = this->Info.swapped;
   switch (this->Info.datatype)
   {
-    case UInt8: return p[0];
-    case Int8: return static_cast<signed char>(p[0]);
-    case Int16: return Load<std::int16_t>(p, s);
-    case UInt16: return Load<std::uint16_t>(p, s);
-    case Int32: return Load<std::int32_t>(p, s);
-    case UInt32: return Load<std::uint32_t>(p, s);
-    case Int64: return static_cast<double>(Load<std::int64_t>(p, s));
-    case UInt64: return static_cast<double>(Load<std::uint64_t>(p, s));
-    case Float32: return Load<float>(p, s);
-    default: return Load<double>(p, s);
+    case UInt8:
+      return p[0];
+    case Int8:
+      return static_cast<signed char>(p[0]);
+    case Int16:
+      return Load<std::int16_t>(p, s);
+    case UInt16:
+      return Load<std::uint16_t>(p, s);
+    case Int32:
+      return Load<std::int32_t>(p, s);
+    case UInt32:
+      return Load<std::uint32_t>(p, s);
+    case Int64:
+      return static_cast<double>(Load<std::int64_t>(p, s));
+    case UInt64:
+      return static_cast<double>(Load<std::uint64_t>(p, s));
+    case Float32:
+      return Load<float>(p, s);
+    default:
+      return Load<double>(p, s);
   }
 }
 } // namespace nifti

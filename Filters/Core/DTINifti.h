@@ -12,8 +12,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dti
@@ -42,9 +42,9 @@ constexpr int kIntentVector = 1007;    ///< NIFTI_INTENT_VECTOR
 /// The fields of a NIfTI-1 header that the reader uses, in native byte order.
 struct Header
 {
-  bool swapped = false;         ///< the file's byte order is not this machine's
-  std::int64_t dim[8] = { 0 };  ///< dim[0] = number of dimensions (1..7), dim[1..7] sizes
-  double pixdim[8] = { 0 };     ///< pixdim[0] = qfac
+  bool swapped = false;        ///< the file's byte order is not this machine's
+  std::int64_t dim[8] = { 0 }; ///< dim[0] = number of dimensions (1..7), dim[1..7] sizes
+  double pixdim[8] = { 0 };    ///< pixdim[0] = qfac
   int datatype = 0;
   int bitpix = 0;
   double voxOffset = 0;
@@ -75,8 +75,8 @@ bool ParseHeader(const unsigned char* bytes, std::size_t size, Header& header, s
 /// Number of voxels of the first three dimensions (1 for missing ones), and of the values
 /// behind each voxel (the product of dim[4..7]). False (with `error`) when the products do
 /// not fit in 2^62 bytes.
-bool CountValues(const Header& header, std::uint64_t& voxels, std::uint64_t& perVoxel,
-  std::string& error);
+bool CountValues(
+  const Header& header, std::uint64_t& voxels, std::uint64_t& perVoxel, std::string& error);
 
 /// Where the voxel-to-world matrix came from.
 enum class MatrixSource
@@ -138,7 +138,7 @@ public:
   bool HasScaling() const { return this->Scaled; }
   /// Value `component` of `voxel` as stored, in the C++ type T of the file's datatype
   /// (exact for 64-bit integers, which a double would round).
-  template <class T>
+  template<class T>
   T RawAs(std::uint64_t voxel, std::uint64_t component) const
   {
     unsigned char b[sizeof(T)];

@@ -21,8 +21,8 @@ const std::array<LayoutInfo, 7> kLayouts = { {
     ComponentOrder::Dipy6, 6, Frame::FslVoxel },
   { Layout::UpperTriangle, "Upper Triangle (FSL)", "FSL dtifit --save_tensor",
     ComponentOrder::Nrrd6, 6, Frame::FslVoxel },
-  { Layout::Mrtrix, "Diagonal First (MRtrix3)", "MRtrix3 dwi2tensor", ComponentOrder::Mrtrix6,
-    6, Frame::World },
+  { Layout::Mrtrix, "Diagonal First (MRtrix3)", "MRtrix3 dwi2tensor", ComponentOrder::Mrtrix6, 6,
+    Frame::World },
   { Layout::Full, "Full 3x3", "NIfTI intent 1004 (row-major 3x3)", ComponentOrder::Vtk9, 9,
     Frame::World },
   { Layout::EigenSet, "DTIFit Eigen Set (_V1 _L1 ...)", "FSL dtifit _V1/_V2/_V3/_L1/_L2/_L3",
@@ -51,8 +51,8 @@ std::string EigenSetPrefix(const std::string& path)
 }
 
 // Which Auto layout a header suggests, and why (without the frame).
-Layout AutoLayout(const Header& h, const std::string& path, std::uint64_t perVoxel,
-  bool& assumed, std::string& reason)
+Layout AutoLayout(const Header& h, const std::string& path, std::uint64_t perVoxel, bool& assumed,
+  std::string& reason)
 {
   assumed = false;
   const bool fiveD = h.dim[0] == 5 && h.dim[4] == 1;
@@ -91,8 +91,8 @@ Layout AutoLayout(const Header& h, const std::string& path, std::uint64_t perVox
              "writes 5-D intent-1005 files, MRtrix3's say 'MRtrix' in their description)";
     return Layout::UpperTriangle;
   }
-  reason = std::to_string(perVoxel) +
-    " value(s) a voxel and no tensor intent: read as image scalars";
+  reason =
+    std::to_string(perVoxel) + " value(s) a voxel and no tensor intent: read as image scalars";
   return Layout::NotTensor;
 }
 } // namespace
@@ -107,9 +107,12 @@ const char* FrameName(Frame frame)
 {
   switch (frame)
   {
-    case Frame::World: return "World";
-    case Frame::FslVoxel: return "FSL Voxel";
-    default: return "Auto";
+    case Frame::World:
+      return "World";
+    case Frame::FslVoxel:
+      return "FSL Voxel";
+    default:
+      return "Auto";
   }
 }
 
@@ -182,8 +185,8 @@ bool CheckGuessAgainstValues(const Image& image, Frame frame, LayoutChoice& choi
       continue;
     ++counted;
     for (int o = 0; o < 3; ++o)
-      positive[o] += values[diagonal[o][0]] > 0 && values[diagonal[o][1]] > 0 &&
-        values[diagonal[o][2]] > 0;
+      positive[o] +=
+        values[diagonal[o][0]] > 0 && values[diagonal[o][1]] > 0 && values[diagonal[o][2]] > 0;
   }
   if (counted == 0)
     return false;
@@ -243,7 +246,8 @@ bool FindEigenSet(const std::string& v1Path, EigenSetPaths& paths, std::string& 
     error = "the name does not end in _V1.nii or _V1.nii.gz";
     return false;
   }
-  auto find = [&](const char* tag) {
+  auto find = [&](const char* tag)
+  {
     for (const char* ext : { ".nii.gz", ".nii" })
     {
       const std::string candidate = prefix + "_" + tag + ext;
@@ -268,8 +272,8 @@ bool FindEigenSet(const std::string& v1Path, EigenSetPaths& paths, std::string& 
   if (!missing.empty())
   {
     error = "a dtifit eigen set needs _V1, _V2 (or _V3), _L1, _L2 and _L3 files side by side; "
-            "missing: " + missing +
-      " (or set TensorLayout to Not A Tensor to read the vectors alone)";
+            "missing: " +
+      missing + " (or set TensorLayout to Not A Tensor to read the vectors alone)";
     return false;
   }
   return true;

@@ -51,11 +51,11 @@ enum class Frame : int
 struct LayoutInfo
 {
   Layout layout;
-  const char* name;      ///< as the GUI lists it ("Lower Triangle (NIfTI, DIPY)", ...)
-  const char* tool;      ///< who writes it
-  ComponentOrder order;  ///< DTITensor.h's order of the values (EigenSet/NotTensor: unused)
-  int values;            ///< values per voxel in the file (6, 9; 3 for each EigenSet vector)
-  Frame frame;           ///< the frame Auto takes for it
+  const char* name;     ///< as the GUI lists it ("Lower Triangle (NIfTI, DIPY)", ...)
+  const char* tool;     ///< who writes it
+  ComponentOrder order; ///< DTITensor.h's order of the values (EigenSet/NotTensor: unused)
+  int values;           ///< values per voxel in the file (6, 9; 3 for each EigenSet vector)
+  Frame frame;          ///< the frame Auto takes for it
 };
 
 /// The row of `layout` (Auto has a row too: name "Auto").

@@ -28,7 +28,7 @@ struct HeaderBytes
   std::vector<unsigned char> bytes = std::vector<unsigned char>(352, 0);
   bool swap = false;
 
-  template <class T>
+  template<class T>
   void Put(std::size_t at, T value)
   {
     unsigned char b[sizeof(T)];
@@ -50,7 +50,10 @@ struct HeaderBytes
       for (int c = 0; c < 4; ++c)
         this->Put<float>(280 + 16 * r + 4 * c, rows[r][c]);
   }
-  void Text(std::size_t at, const char* text) { std::memcpy(this->bytes.data() + at, text, std::strlen(text)); }
+  void Text(std::size_t at, const char* text)
+  {
+    std::memcpy(this->bytes.data() + at, text, std::strlen(text));
+  }
 };
 
 HeaderBytes Basic(bool swap, std::vector<int> dim = { 2, 3, 4 }, std::int16_t datatype = 16)
@@ -81,8 +84,8 @@ std::string TempPath(const std::string& name)
 
 void WriteFile(const std::string& path, const std::vector<unsigned char>& bytes)
 {
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-    static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+    .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
 // A file with header `h` and float32 values `values` (in the header's byte order).
@@ -228,7 +231,8 @@ TEST(Nifti, BadHeaders)
 {
   nii::Header out;
   std::string error;
-  auto fails = [&](const HeaderBytes& h, const char* words) {
+  auto fails = [&](const HeaderBytes& h, const char* words)
+  {
     error.clear();
     EXPECT_FALSE(Parse(h, out, error));
     EXPECT_NE(error.find(words), std::string::npos) << error;
@@ -267,7 +271,8 @@ TEST(Nifti, LayoutRules)
   nii::Header out;
   std::string error;
   nii::LayoutChoice choice;
-  auto choose = [&](const HeaderBytes& h, const std::string& name, nii::Layout layout) {
+  auto choose = [&](const HeaderBytes& h, const std::string& name, nii::Layout layout)
+  {
     EXPECT_TRUE(Parse(h, out, error)) << error;
     return nii::ChooseLayout(out, name, layout, nii::Frame::Auto, choice, error);
   };
@@ -297,14 +302,15 @@ TEST(Nifti, LayoutRules)
   EXPECT_FALSE(choose(Basic(false, { 2, 3, 4, 102 }), "dwi.nii", nii::Layout::UpperTriangle));
   EXPECT_NE(error.find("needs 6 values a voxel"), std::string::npos) << error;
   ASSERT_TRUE(Parse(Basic(false, { 2, 3, 4, 6 }), out, error));
-  ASSERT_TRUE(nii::ChooseLayout(
-    out, "t.nii", nii::Layout::Mrtrix, nii::Frame::FslVoxel, choice, error));
+  ASSERT_TRUE(
+    nii::ChooseLayout(out, "t.nii", nii::Layout::Mrtrix, nii::Frame::FslVoxel, choice, error));
   EXPECT_EQ(choice.frame, nii::Frame::FslVoxel); // a set frame wins over the layout's
 }
 
 TEST(Nifti, FslFrameFlipsXWhenDeterminantPositive)
 {
-  Eigen::Matrix3d rotation = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  Eigen::Matrix3d rotation =
+    Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   const Eigen::Matrix3d a = rotation * Eigen::Vector3d(2, 2.5, 3).asDiagonal();
   ASSERT_GT(a.determinant(), 0);
   Eigen::Matrix3d expected = rotation;
@@ -314,7 +320,8 @@ TEST(Nifti, FslFrameFlipsXWhenDeterminantPositive)
   left.col(0) *= -1; // radiological storage: det < 0, no flip, the rotation keeps the mirror
   Eigen::Matrix3d mirrored = rotation;
   mirrored.col(0) *= -1;
-  EXPECT_LT((nii::FrameToWorld(nii::Frame::FslVoxel, left) - mirrored).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(
+    (nii::FrameToWorld(nii::Frame::FslVoxel, left) - mirrored).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ(nii::FrameToWorld(nii::Frame::World, a), Eigen::Matrix3d::Identity());
   // The polar rotation of a sheared matrix is orthogonal.
   Eigen::Matrix3d sheared = a;
@@ -388,20 +395,25 @@ TEST(Nifti, ScalingAndTruncation)
 
 TEST(Nifti, EigenSetRebuildsTheTensor)
 {
-  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -1, 2).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d r =
+    Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -1, 2).normalized()).toRotationMatrix();
   const double l[3] = { 1.7e-3, 0.5e-3, 0.2e-3 };
-  const Eigen::Matrix3d expected = r * Eigen::Vector3d(l[0], l[1], l[2]).asDiagonal() * r.transpose();
+  const Eigen::Matrix3d expected =
+    r * Eigen::Vector3d(l[0], l[1], l[2]).asDiagonal() * r.transpose();
   nii::Image images[6];
   std::string error;
   for (int k = 0; k < 6; ++k)
   {
     std::vector<float> values;
     if (k < 3)
-      values = { static_cast<float>(r(0, k)), static_cast<float>(r(1, k)), static_cast<float>(r(2, k)) };
+      values = { static_cast<float>(r(0, k)), static_cast<float>(r(1, k)),
+        static_cast<float>(r(2, k)) };
     else
       values = { static_cast<float>(l[k - 3]) };
     const std::string path = TempPath("eig" + std::to_string(k) + ".nii");
-    WriteFile(path, FileBytes(Basic(false, k < 3 ? std::vector<int>{ 1, 1, 1, 3 } : std::vector<int>{ 1, 1, 1 }), values));
+    WriteFile(path,
+      FileBytes(Basic(false, k < 3 ? std::vector<int>{ 1, 1, 1, 3 } : std::vector<int>{ 1, 1, 1 }),
+        values));
     ASSERT_TRUE(images[k].ReadValues(path, 1e9, error)) << error;
     std::remove(path.c_str());
   }
@@ -435,7 +447,8 @@ TEST(Nifti, GuessCheckedAgainstValues)
   std::string error;
   ASSERT_TRUE(image.ReadValues(path, 1e9, error)) << error;
   nii::LayoutChoice choice;
-  ASSERT_TRUE(nii::ChooseLayout(image.GetHeader(), path, nii::Layout::Auto, nii::Frame::Auto, choice, error));
+  ASSERT_TRUE(
+    nii::ChooseLayout(image.GetHeader(), path, nii::Layout::Auto, nii::Frame::Auto, choice, error));
   ASSERT_EQ(choice.layout, nii::Layout::UpperTriangle);
   EXPECT_TRUE(nii::CheckGuessAgainstValues(image, nii::Frame::Auto, choice));
   EXPECT_EQ(choice.layout, nii::Layout::Mrtrix);
