@@ -10,8 +10,14 @@
 #include "DTIMappedFile.h"
 #include "DTITractogramBytes.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -23,8 +29,6 @@ using namespace tractbytes;
 
 constexpr const char* kTracksMagic = "mrtrix tracks";
 constexpr const char* kScalarsMagic = "mrtrix track scalars";
-// Triplets between two looks at the progress callback (12 MiB of body).
-constexpr std::size_t kProgressStride = std::size_t(1) << 20;
 
 std::string Trim(const std::string& s)
 {
@@ -75,9 +79,13 @@ struct MrtrixHeader
 };
 
 // Reads the header up to END; on failure `error` names the file and the line.
+// `data` holds the file's first `size` bytes (all of it, or enough for the header); the file
+// has `fileSize` bytes (0: `size`).
 bool ParseMrtrixHeader(const unsigned char* data, std::size_t size, const std::string& name,
-  const char* magic, MrtrixHeader& header, std::string& error)
+  const char* magic, MrtrixHeader& header, std::string& error, std::size_t fileSize = 0)
 {
+  if (fileSize == 0)
+    fileSize = size;
   const char* text = reinterpret_cast<const char*>(data);
   std::size_t at = 0, line = 0;
   bool ended = false, haveType = false, haveFile = false;
@@ -138,7 +146,8 @@ bool ParseMrtrixHeader(const unsigned char* data, std::size_t size, const std::s
           "' is not supported, expected 'file: . OFFSET' (the data in the same file)";
         return false;
       }
-      header.dataOffset = offset > size ? size + 1 : static_cast<std::size_t>(offset);
+      header.dataOffset =
+        offset > fileSize ? fileSize + 1 : static_cast<std::size_t>(offset);
       haveFile = true;
     }
     else
@@ -160,10 +169,10 @@ bool ParseMrtrixHeader(const unsigned char* data, std::size_t size, const std::s
     error = name + ": the header lacks '" + (haveType ? "file: . OFFSET" : "datatype") + "'";
     return false;
   }
-  if (header.dataOffset < at || header.dataOffset > size)
+  if (header.dataOffset < at || header.dataOffset > fileSize)
   {
     error = name + ": the data offset " + std::to_string(header.dataOffset) +
-      (header.dataOffset > size ? " is past the end of the file (" + std::to_string(size) +
+      (header.dataOffset > fileSize ? " is past the end of the file (" + std::to_string(fileSize) +
             " bytes)"
                                 : " is inside the header (which ends at byte " +
             std::to_string(at) + ")");
@@ -178,9 +187,40 @@ std::string Where(const std::string& name, std::size_t value, std::size_t byte)
   return name + ": value " + std::to_string(value) + " (byte " + std::to_string(byte) + ")";
 }
 
+// Where the body's bytes come from: memory (ParseTck), or a file read block by block into one
+// small buffer (ReadTck: the output plus 1 MiB, no mapping's pages in the process's memory).
+struct BodySource
+{
+  const unsigned char* memory = nullptr; ///< the body, or null: read from `fd`
+  int fd = -1;
+  std::size_t offset = 0; ///< of the body in the file
+  std::vector<unsigned char> buffer;
+
+  /// `count` triplets from triplet `first` on, or null when the file cannot be read.
+  const unsigned char* Get(std::size_t first, std::size_t count)
+  {
+    if (this->memory)
+      return this->memory + 12 * first;
+    this->buffer.resize(12 * count);
+    std::size_t done = 0;
+    while (done < this->buffer.size())
+    {
+      const ssize_t got = ::pread(this->fd, this->buffer.data() + done,
+        this->buffer.size() - done, static_cast<off_t>(this->offset + 12 * first + done));
+      if (got <= 0)
+        return nullptr;
+      done += static_cast<std::size_t>(got);
+    }
+    return this->buffer.data();
+  }
+};
+
+// Triplets read from the source between two looks at the progress callback (1 MiB).
+constexpr std::size_t kBlock = 87381;
+
 // Reads the triplets of a .tck body into `out`; false with `error` on a bad triplet, a missing
 // end marker or when aborted.
-bool ParseTckBody(const unsigned char* body, std::size_t bytes, std::size_t offset,
+bool ParseTckBody(BodySource& source, std::size_t bytes, std::size_t offset,
   const std::string& name, bool swap, Tractogram& out, std::string& error,
   const TractReadOptions& options)
 {
@@ -193,9 +233,24 @@ bool ParseTckBody(const unsigned char* body, std::size_t bytes, std::size_t offs
   std::uint32_t* values = reinterpret_cast<std::uint32_t*>(out.positions.bytes.Data());
   std::uint64_t vertices = 0;
   bool ended = false;
+  const unsigned char* block = nullptr;
   for (std::size_t i = 0; i < triplets; ++i)
   {
-    const unsigned char* p = body + 12 * i;
+    if (i % kBlock == 0)
+    {
+      if (i > 0 && !Continue(options, double(i) / double(triplets)))
+      {
+        error = "aborted";
+        return false;
+      }
+      block = source.Get(i, std::min(kBlock, triplets - i));
+      if (!block)
+      {
+        error = name + ": cannot read the data at byte " + std::to_string(offset + 12 * i);
+        return false;
+      }
+    }
+    const unsigned char* p = block + 12 * (i % kBlock);
     const std::uint32_t x = Load32(p, swap), y = Load32(p + 4, swap), z = Load32(p + 8, swap);
     if (!NonFiniteBits(x) && !NonFiniteBits(y) && !NonFiniteBits(z))
     {
@@ -224,11 +279,6 @@ bool ParseTckBody(const unsigned char* body, std::size_t bytes, std::size_t offs
         "triplet ending a streamline or an Inf triplet ending the file)";
       return false;
     }
-    if ((i + 1) % kProgressStride == 0 && !Continue(options, double(i) / double(triplets)))
-    {
-      error = "aborted";
-      return false;
-    }
   }
   if (!ended)
   {
@@ -252,14 +302,18 @@ bool ParseTckBody(const unsigned char* body, std::size_t bytes, std::size_t offs
 }
 } // namespace
 
-bool ParseTck(const unsigned char* data, std::size_t size, const std::string& name,
-  Tractogram& out, std::string& error, const TractReadOptions& options)
+namespace
+{
+// The .tck whose first `size` bytes are `data` (the file has `fileSize`), its body from `source`.
+bool ParseTckFrom(const unsigned char* data, std::size_t size, std::size_t fileSize,
+  BodySource& source, const std::string& name, Tractogram& out, std::string& error,
+  const TractReadOptions& options)
 {
   out = Tractogram();
   MrtrixHeader header;
-  if (!ParseMrtrixHeader(data, size, name, kTracksMagic, header, error))
+  if (!ParseMrtrixHeader(data, size, name, kTracksMagic, header, error, fileSize))
     return false;
-  const std::size_t bytes = size - header.dataOffset;
+  const std::size_t bytes = fileSize - header.dataOffset;
   // Points at most the body's size; offsets at most one a vertex (a NaN triplet each).
   const double needed = double(bytes) +
     8.0 * (header.count >= 0 ? std::min<double>(double(header.count) + 1, bytes / 12.0 + 1) : 1);
@@ -268,8 +322,10 @@ bool ParseTck(const unsigned char* data, std::size_t size, const std::string& na
   out.positions.name = "Points";
   out.positions.components = 3;
   out.positions.type = TractValueType::Float32;
-  if (!ParseTckBody(data + header.dataOffset, bytes, header.dataOffset, name, header.swap, out,
-        error, options))
+  source.offset = header.dataOffset;
+  if (source.memory)
+    source.memory = data + header.dataOffset;
+  if (!ParseTckBody(source, bytes, header.dataOffset, name, header.swap, out, error, options))
   {
     out = Tractogram();
     return false;
@@ -284,13 +340,67 @@ bool ParseTck(const unsigned char* data, std::size_t size, const std::string& na
   return true;
 }
 
+// The file's first bytes, enough for its header (up to END, doubling from 64 KiB).
+bool ReadHead(int fd, std::size_t fileSize, std::vector<unsigned char>& head)
+{
+  std::size_t want = std::min<std::size_t>(fileSize, 65536);
+  for (;;)
+  {
+    head.resize(want);
+    std::size_t done = 0;
+    while (done < want)
+    {
+      const ssize_t got = ::pread(fd, head.data() + done, want - done, static_cast<off_t>(done));
+      if (got <= 0)
+        return false;
+      done += static_cast<std::size_t>(got);
+    }
+    const std::string text(head.begin(), head.end());
+    if (want == fileSize || text.find("\nEND\n") != std::string::npos ||
+      text.find("\nEND\r\n") != std::string::npos)
+      return true;
+    want = std::min(fileSize, 2 * want);
+  }
+}
+} // namespace
+
+bool ParseTck(const unsigned char* data, std::size_t size, const std::string& name,
+  Tractogram& out, std::string& error, const TractReadOptions& options)
+{
+  BodySource source;
+  source.memory = data ? data : reinterpret_cast<const unsigned char*>("");
+  return ParseTckFrom(data, size, size, source, name, out, error, options);
+}
+
 bool ReadTck(const std::string& path, Tractogram& out, std::string& error,
   const TractReadOptions& options)
 {
-  MappedFile file;
-  if (!file.Open(path, error))
-    return false;
-  return ParseTck(file.Data(), file.Size(), path, out, error, options);
+  struct stat info;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode))
+  {
+    const bool directory = fd >= 0 && S_ISDIR(info.st_mode);
+    error = directory ? path + " is a directory, not a file"
+                      : "cannot open " + path + ": " + std::strerror(errno);
+    if (fd >= 0)
+      ::close(fd);
+    if (fd < 0 || directory)
+      return false;
+    // Not a regular file (a pipe): read it whole.
+    MappedFile file;
+    error.clear();
+    return file.Open(path, error) && ParseTck(file.Data(), file.Size(), path, out, error, options);
+  }
+  ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+  std::vector<unsigned char> head;
+  BodySource source;
+  source.fd = fd;
+  const std::size_t size = static_cast<std::size_t>(info.st_size);
+  const bool ok = ReadHead(fd, size, head)
+    ? ParseTckFrom(head.data(), head.size(), size, source, path, out, error, options)
+    : (error = "cannot read " + path + ": " + std::strerror(errno), false);
+  ::close(fd);
+  return ok;
 }
 
 bool ParseTsf(const unsigned char* data, std::size_t size, const std::string& name,

@@ -7,11 +7,13 @@
 
 #include "DTITractogram.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 namespace dti
 {
