@@ -14,6 +14,7 @@ vtk_module_add_module(DTIFibers::Filters
   PRIVATE_HEADERS
     vtkDTIMemoryBudget.h
     vtkDTINrrdReaderConvert.h
+    vtkDTINiftiReaderValues.h
   SOURCES vtkDTISpiralCurlChecks.cxx
   PRIVATE_CLASSES
     vtkDTITensorArrays

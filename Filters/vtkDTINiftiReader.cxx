@@ -3,8 +3,7 @@
 #include "DTINifti.h"
 #include "DTINiftiTensors.h"
 #include "vtkDTIMemoryBudget.h"
-#include "vtkDTINrrdReaderConvert.h" // ForBlocks, NonFiniteCounter, AllocateTuples
-#include "vtkDTITensorArrays.h"
+#include "vtkDTINiftiReaderValues.h"
 
 #include <vtkDoubleArray.h>
 #include <vtkErrorCode.h>
@@ -33,28 +32,11 @@ vtkStandardNewMacro(vtkDTINiftiReader);
 
 namespace nii = dti::nifti;
 
-// Everything decided from the header, before the values are read.
-struct vtkDTINiftiReaderPlan
-{
-  nii::Header header;
-  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
-  nii::MatrixSource source = nii::MatrixSource::PixDim;
-  std::string matrixWarning;
-  nii::LayoutChoice choice;
-  nii::EigenSetPaths eigen;
-  Eigen::Matrix3d valueRotation = Eigen::Matrix3d::Identity(); ///< D_out = Q D Q^T
-  double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 }, direction[9] = { 0 };
-  int dims[3] = { 1, 1, 1 };
-  std::uint64_t voxels = 0, perVoxel = 0;
-  bool compressed = false;
-
-  bool IsTensor() const { return this->choice.layout != nii::Layout::NotTensor; }
-};
-
 namespace
 {
-using dtivtk::nrrdio::ForBlocks;
-using dtivtk::nrrdio::NonFiniteCounter;
+using dtivtk::niftiio::FillArrays;
+using dtivtk::niftiio::NonFiniteCounter;
+using dtivtk::niftiio::PeakBytes;
 using Plan = vtkDTINiftiReaderPlan;
 
 // Q of D_out = Q D Q^T: the frame's rotation into world, then into the voxel axes for
@@ -153,151 +135,6 @@ bool OpenEigenSet(const Plan& plan, double budget, std::unique_ptr<nii::Image> (
     }
   }
   return true;
-}
-
-// Converts the tensors into `values` (9 a voxel) and `mask`; false when aborted.
-template<class T>
-bool ConvertTensors(const Plan& plan, const nii::Image& file, const nii::Image* v[3],
-  const nii::Image* l[3], T* values, T* mask, unsigned char* flags, NonFiniteCounter& bad,
-  vtkAlgorithm* algorithm)
-{
-  const Eigen::Matrix3d& q = plan.valueRotation;
-  const bool eigen = plan.choice.layout == nii::Layout::EigenSet;
-  return ForBlocks(algorithm, plan.voxels,
-    [&](vtkIdType begin, vtkIdType end)
-    {
-      vtkIdType& badHere = bad.counts.Local();
-      for (vtkIdType p = begin; p < end; ++p)
-      {
-        const std::uint64_t voxel = static_cast<std::uint64_t>(p);
-        const dti::Tensor d = eigen ? nii::EigenSetTensor(v, l, voxel)
-                                    : nii::FileTensor(file, plan.choice.layout, voxel);
-        const dti::Tensor out = q * d * q.transpose();
-        T* o = values + 9 * p;
-        bool finite = d.allFinite();
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c)
-          {
-            o[3 * r + c] = static_cast<T>(out(r, c));
-            finite = finite && std::isfinite(o[3 * r + c]);
-          }
-        if (!finite)
-        {
-          ++badHere;
-          std::fill(o, o + 9, T(0));
-        }
-        if (flags)
-          flags[p] = finite ? 0 : 1;
-        mask[p] = finite && !(d.array() == 0).all() ? T(1) : T(0);
-      }
-    });
-}
-
-// Copies every volume of the file as a component of `values` (file type T, or the scaled
-// values in T); non-finite voxels counted, and zeroed and flagged when `flags`.
-template<class T, class Stored>
-bool CopyScalars(const Plan& plan, const nii::Image& file, bool scaled, T* values,
-  unsigned char* flags, NonFiniteCounter& bad, vtkAlgorithm* algorithm)
-{
-  const std::uint64_t n = plan.perVoxel;
-  return ForBlocks(algorithm, plan.voxels,
-    [&](vtkIdType begin, vtkIdType end)
-    {
-      vtkIdType& badHere = bad.counts.Local();
-      for (vtkIdType p = begin; p < end; ++p)
-      {
-        T* o = values + n * static_cast<std::uint64_t>(p);
-        bool finite = true;
-        for (std::uint64_t c = 0; c < n; ++c)
-        {
-          o[c] = scaled ? static_cast<T>(file.Value(static_cast<std::uint64_t>(p), c))
-                        : static_cast<T>(file.RawAs<Stored>(static_cast<std::uint64_t>(p), c));
-          finite = finite && std::isfinite(static_cast<double>(o[c]));
-        }
-        if (!finite)
-        {
-          ++badHere;
-          if (flags)
-            std::fill(o, o + n, T(0));
-        }
-        if (flags)
-          flags[p] = finite ? 0 : 1;
-      }
-    });
-}
-
-template<class Work>
-void DispatchStored(int datatype, Work&& work)
-{
-  switch (datatype)
-  {
-    case nii::UInt8:
-      work(static_cast<unsigned char*>(nullptr));
-      break;
-    case nii::Int8:
-      work(static_cast<signed char*>(nullptr));
-      break;
-    case nii::Int16:
-      work(static_cast<std::int16_t*>(nullptr));
-      break;
-    case nii::UInt16:
-      work(static_cast<std::uint16_t*>(nullptr));
-      break;
-    case nii::Int32:
-      work(static_cast<std::int32_t*>(nullptr));
-      break;
-    case nii::UInt32:
-      work(static_cast<std::uint32_t*>(nullptr));
-      break;
-    case nii::Int64:
-      work(static_cast<long long*>(nullptr));
-      break;
-    case nii::UInt64:
-      work(static_cast<unsigned long long*>(nullptr));
-      break;
-    case nii::Float32:
-      work(static_cast<float*>(nullptr));
-      break;
-    default:
-      work(static_cast<double*>(nullptr));
-      break;
-  }
-}
-
-bool WideType(int datatype)
-{
-  return nii::BytesPerValue(datatype) >= 4 && datatype != nii::Float32;
-}
-
-// The scalars in the file's type (vtkAOSDataArrayTemplate<Stored>) or, when scaled, in float
-// (double for 32/64-bit integer and float64 files).
-vtkSmartPointer<vtkDataArray> ReadScalars(const Plan& plan, const nii::Image& file,
-  unsigned char* flags, NonFiniteCounter& bad, vtkAlgorithm* algorithm, bool& completed)
-{
-  vtkSmartPointer<vtkDataArray> result;
-  const bool scaled = file.HasScaling();
-  DispatchStored(plan.header.datatype,
-    [&](auto* tag)
-    {
-      using Stored = std::remove_pointer_t<decltype(tag)>;
-      auto fill = [&](auto array)
-      {
-        using T = typename std::remove_pointer_t<decltype(array.GetPointer())>::ValueType;
-        array->SetNumberOfComponents(static_cast<int>(plan.perVoxel));
-        dtivtk::AllocateTuples(array.GetPointer(), static_cast<vtkIdType>(plan.voxels));
-        completed =
-          CopyScalars<T, Stored>(plan, file, scaled, array->GetPointer(0), flags, bad, algorithm);
-        result = array;
-      };
-      if (!scaled)
-        fill(vtkSmartPointer<vtkAOSDataArrayTemplate<Stored>>::New());
-      else if (WideType(plan.header.datatype))
-        fill(vtkSmartPointer<vtkAOSDataArrayTemplate<double>>::New());
-      else
-        fill(vtkSmartPointer<vtkAOSDataArrayTemplate<float>>::New());
-    });
-  result->SetName("ImageScalars");
-  return result;
 }
 
 void AddString(vtkFieldData* fd, const char* name, const std::string& value)
@@ -433,61 +270,6 @@ int vtkDTINiftiReader::RequestInformation(
   return 1;
 }
 
-namespace
-{
-// The values a read holds at its peak: the output arrays, the NonFiniteSample flags, and for
-// .nii.gz the decompressed values (a .nii is mapped: its pages belong to the page cache). A
-// dtifit set: the _V1 file is what the plan measured, with its five siblings 4 times as many
-// values (3 + 3 + 3 + 1 + 1 + 1 against 3).
-double PeakBytes(const Plan& plan, bool replace)
-{
-  const int fileBytes = nii::BytesPerValue(plan.header.datatype);
-  const double voxels = static_cast<double>(plan.voxels);
-  const double values = voxels * static_cast<double>(plan.perVoxel) * fileBytes *
-    (plan.choice.layout == nii::Layout::EigenSet ? 4 : 1);
-  const bool wide =
-    plan.header.datatype == nii::Float64 || (!plan.IsTensor() && WideType(plan.header.datatype));
-  const double output = plan.IsTensor()
-    ? voxels * 10.0 * (plan.header.datatype == nii::Float64 ? 8 : 4)
-    : voxels * static_cast<double>(plan.perVoxel) * std::max(wide ? 8 : 4, fileBytes);
-  return output + (replace ? voxels : 0) + (plan.compressed ? values : 0);
-}
-
-// The tensors ("Tensors", "Mask") or the scalars of the files into `image`; false when the user
-// aborted; throws std::bad_alloc when an array cannot be allocated.
-bool FillArrays(const Plan& plan, const nii::Image& file, const std::unique_ptr<nii::Image> (&v)[3],
-  const std::unique_ptr<nii::Image> (&l)[3], unsigned char* flags, NonFiniteCounter& bad,
-  vtkAlgorithm* algorithm, vtkImageData* image)
-{
-  const vtkIdType points = static_cast<vtkIdType>(plan.voxels);
-  bool completed = true;
-  if (!plan.IsTensor())
-  {
-    image->GetPointData()->SetScalars(ReadScalars(plan, file, flags, bad, algorithm, completed));
-    return completed;
-  }
-  const nii::Image* vectors[3] = { v[0].get(), v[1].get(), v[2].get() };
-  const nii::Image* values[3] = { l[0].get(), l[1].get(), l[2].get() };
-  auto convert = [&](auto tensors, auto mask)
-  {
-    tensors->SetName(dtivtk::kTensors);
-    tensors->SetNumberOfComponents(9);
-    dtivtk::AllocateTuples(tensors.GetPointer(), points);
-    mask->SetName("Mask");
-    dtivtk::AllocateTuples(mask.GetPointer(), points);
-    completed = ConvertTensors(plan, file, vectors, values, tensors->GetPointer(0),
-      mask->GetPointer(0), flags, bad, algorithm);
-    image->GetPointData()->SetTensors(tensors);
-    image->GetPointData()->AddArray(mask);
-  };
-  if (plan.header.datatype == nii::Float64)
-    convert(vtkSmartPointer<vtkDoubleArray>::New(), vtkSmartPointer<vtkDoubleArray>::New());
-  else
-    convert(vtkSmartPointer<vtkFloatArray>::New(), vtkSmartPointer<vtkFloatArray>::New());
-  return completed;
-}
-} // namespace
-
 bool vtkDTINiftiReader::ReadFiles(const Plan& plan, nii::Image& file,
   std::unique_ptr<nii::Image> (&v)[3], std::unique_ptr<nii::Image> (&l)[3])
 {
@@ -534,6 +316,53 @@ void vtkDTINiftiReader::CheckGuess(Plan& plan, const nii::Image& file)
   }
 }
 
+bool vtkDTINiftiReader::FillImage(const Plan& plan, const nii::Image& file,
+  const std::unique_ptr<nii::Image> (&v)[3], const std::unique_ptr<nii::Image> (&l)[3],
+  vtkImageData* image, bool& completed)
+{
+  const std::string name = this->FileName;
+  const bool replace = this->NonFiniteSamples == REPLACE_WITH_ZERO;
+  NonFiniteCounter bad;
+  vtkNew<vtkUnsignedCharArray> flags;
+  try
+  {
+    flags->SetName("NonFiniteSample");
+    if (replace)
+      dtivtk::AllocateTuples(flags, static_cast<vtkIdType>(plan.voxels));
+    completed =
+      FillArrays(plan, file, v, l, replace ? flags->GetPointer(0) : nullptr, bad, this, image);
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorMacro("Not enough memory for the " << plan.voxels << " voxels of '" << name
+                                               << "': expected a file that fits in memory.");
+    this->SetErrorCode(vtkErrorCode::OutOfDiskSpaceError);
+    return false;
+  }
+  const vtkIdType nonFinite = completed ? bad.Total() : 0;
+  if (nonFinite > 0 && !replace)
+  {
+    vtkErrorMacro("The NIfTI file '"
+      << name << "' has NaN or Inf values (or tensors beyond the float range once rotated) in "
+      << nonFinite << " of " << plan.voxels
+      << " voxels, expected finite values (set NonFiniteSamples to replace them with 0 "
+         "instead).");
+    this->SetErrorCode(vtkErrorCode::FileFormatError);
+    return false;
+  }
+  if (nonFinite > 0)
+  {
+    vtkWarningMacro(<< nonFinite << " of " << plan.voxels << " voxels of '" << name
+                    << "' have NaN or Inf values: they are set to 0 and marked in the point "
+                       "array NonFiniteSample.");
+  }
+  if (replace)
+  {
+    image->GetPointData()->AddArray(flags);
+  }
+  return true;
+}
+
 int vtkDTINiftiReader::RequestData(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
@@ -551,7 +380,6 @@ int vtkDTINiftiReader::RequestData(
   this->UpdateProgress(0.0);
   const std::string name = this->FileName;
   const bool ras = this->OutputSpace == RAS;
-  const bool replace = this->NonFiniteSamples == REPLACE_WITH_ZERO;
   Plan plan; // the file is interpreted again: it may have changed since RequestInformation
   std::string error;
   nii::Image file;
@@ -576,50 +404,15 @@ int vtkDTINiftiReader::RequestData(
   image->SetOrigin(plan.origin);
   image->SetSpacing(plan.spacing);
   image->SetDirectionMatrix(plan.direction);
-  NonFiniteCounter bad;
   bool completed = true;
-  vtkNew<vtkUnsignedCharArray> flags;
-  try
+  if (!this->FillImage(plan, file, v, l, image, completed))
   {
-    flags->SetName("NonFiniteSample");
-    if (replace)
-      dtivtk::AllocateTuples(flags, static_cast<vtkIdType>(plan.voxels));
-    completed =
-      FillArrays(plan, file, v, l, replace ? flags->GetPointer(0) : nullptr, bad, this, image);
-  }
-  catch (const std::bad_alloc&)
-  {
-    error = "Not enough memory for the " + std::to_string(plan.voxels) + " voxels of '" + name +
-      "': expected a file that fits in memory.";
-  }
-  const vtkIdType nonFinite = error.empty() && completed ? bad.Total() : 0;
-  if (nonFinite > 0 && !replace)
-  {
-    error = "The NIfTI file '" + name + "' has NaN or Inf values (or tensors beyond the float " +
-      "range once rotated) in " + std::to_string(nonFinite) + " of " + std::to_string(plan.voxels) +
-      " voxels, expected finite values (set NonFiniteSamples to replace them with 0 instead).";
-  }
-  if (!error.empty())
-  {
-    vtkErrorMacro(<< error);
-    this->SetErrorCode(
-      nonFinite > 0 ? vtkErrorCode::FileFormatError : vtkErrorCode::OutOfDiskSpaceError);
     this->DataFailedAt = this->GetMTime();
     return 1;
   }
   if (!completed)
   {
     return 1; // aborted by the user: an empty output, no error
-  }
-  if (nonFinite > 0)
-  {
-    vtkWarningMacro(<< nonFinite << " of " << plan.voxels << " voxels of '" << name
-                    << "' have NaN or Inf values: they are set to 0 and marked in the point "
-                       "array NonFiniteSample.");
-  }
-  if (replace)
-  {
-    image->GetPointData()->AddArray(flags);
   }
   AddFieldData(image->GetFieldData(), plan, ras);
   output->ShallowCopy(image);

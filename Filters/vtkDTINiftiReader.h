@@ -51,6 +51,7 @@ class Image;
 }
 }
 struct vtkDTINiftiReaderPlan; // what the header says (vtkDTINiftiReader.cxx)
+class vtkImageData;
 
 class DTIFIBERSFILTERS_EXPORT vtkDTINiftiReader : public vtkImageAlgorithm
 {
@@ -134,6 +135,12 @@ protected:
   /// Checks an assumed layout against the values and warns about the guess (and about a
   /// matrix from pixdim alone); updates LayoutInformation.
   void CheckGuess(vtkDTINiftiReaderPlan& plan, const dti::nifti::Image& file);
+
+  /// Fills `image`'s point arrays from the read files (NaN/Inf handled as NonFiniteSamples
+  /// says); false after a vtkErrorMacro; `completed` false when the user aborted.
+  bool FillImage(const vtkDTINiftiReaderPlan& plan, const dti::nifti::Image& file,
+    const std::unique_ptr<dti::nifti::Image> (&v)[3],
+    const std::unique_ptr<dti::nifti::Image> (&l)[3], vtkImageData* image, bool& completed);
 
   char* FileName = nullptr;
   int OutputSpace = RAS;

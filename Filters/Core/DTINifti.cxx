@@ -1,12 +1,9 @@
+// DTINifti.cxx: the NIfTI-1 header (both byte orders) and the voxel-to-world matrix (DTINifti.h).
 #include "DTINifti.h"
 
-#include "DTIMappedFile.h"
-#include "DTIMemory.h"
+#include "DTINiftiBytes.h"
 
 #include <Eigen/Dense>
-#include <zlib.h>
-
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,96 +16,10 @@ namespace dti
 {
 namespace nifti
 {
-namespace
-{
-constexpr std::size_t kHeaderBytes = 348;
-
-template<class T>
-T Load(const unsigned char* p, bool swap)
-{
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, p, sizeof(T));
-  if (swap)
-    std::reverse(b, b + sizeof(T));
-  T value;
-  std::memcpy(&value, b, sizeof(T));
-  return value;
-}
-
-std::string Text(const unsigned char* p, std::size_t n)
-{
-  std::size_t length = 0;
-  while (length < n && p[length] != 0)
-    ++length;
-  return std::string(reinterpret_cast<const char*>(p), length);
-}
-
-std::string Number(double v)
-{
-  char text[64];
-  std::snprintf(text, sizeof text, "%.9g", v);
-  return text;
-}
-
-bool IsGzip(const std::string& path)
-{
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f)
-    return false;
-  unsigned char magic[2] = { 0, 0 };
-  const bool gz = std::fread(magic, 1, 2, f) == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
-  std::fclose(f);
-  return gz;
-}
-
-// Why `path` cannot be opened ("it does not exist", ...), empty when it is a readable file.
-std::string Unreadable(const std::string& path, std::uint64_t& size)
-{
-  struct stat st;
-  if (::stat(path.c_str(), &st) != 0)
-    return "it does not exist";
-  if (S_ISDIR(st.st_mode))
-    return "it is a directory, expected a file";
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f)
-    return "it is not readable (no read permission)";
-  std::fclose(f);
-  size = static_cast<std::uint64_t>(st.st_size);
-  return std::string();
-}
-
-// gzread in pieces of at most 1 GiB (its count is an unsigned int); the bytes it gave.
-std::uint64_t GzRead(gzFile gz, unsigned char* to, std::uint64_t n, std::string& error)
-{
-  std::uint64_t done = 0;
-  while (done < n)
-  {
-    const unsigned int piece =
-      static_cast<unsigned int>(std::min<std::uint64_t>(n - done, 1u << 30));
-    const int got = gzread(gz, to + done, piece);
-    if (got < 0)
-    {
-      int code = 0;
-      error = std::string("the gzip stream is corrupt (") + gzerror(gz, &code) + ")";
-      return done;
-    }
-    if (got == 0)
-      break;
-    done += static_cast<std::uint64_t>(got);
-  }
-  return done;
-}
-
-struct GzCloser
-{
-  void operator()(gzFile_s* gz) const
-  {
-    if (gz)
-      gzclose(gz);
-  }
-};
-using GzPtr = std::unique_ptr<gzFile_s, GzCloser>;
-} // namespace
+using bytes::kHeaderBytes;
+using bytes::Load;
+using bytes::Number;
+using bytes::Text;
 
 int BytesPerValue(int datatype)
 {
@@ -176,9 +87,11 @@ std::string DataTypeName(int datatype)
   }
 }
 
-bool ParseHeader(const unsigned char* b, std::size_t size, Header& h, std::string& error)
+namespace
 {
-  h = Header();
+// The size field and the magic: which byte order, and whether this is a NIfTI-1 single file.
+bool CheckIdentity(const unsigned char* b, std::size_t size, bool& swap, std::string& error)
+{
   if (size < kHeaderBytes)
   {
     error = "it has " + std::to_string(size) + " bytes, fewer than the 348 of a NIfTI-1 header";
@@ -198,8 +111,7 @@ bool ParseHeader(const unsigned char* b, std::size_t size, Header& h, std::strin
       ", expected 348 (NIfTI-1) in either byte order: not a NIfTI-1 file";
     return false;
   }
-  const bool s = native != 348;
-  h.swapped = s;
+  swap = native != 348;
   const std::string magic = Text(b + 344, 4);
   if (magic == "ni1")
   {
@@ -210,31 +122,22 @@ bool ParseHeader(const unsigned char* b, std::size_t size, Header& h, std::strin
   if (magic != "n+1")
   {
     error = "its magic is '" + magic +
-      "', expected 'n+1' (a NIfTI-1 .nii; ANALYZE 7.5 files "
-      "have no orientation and are not read)";
+      "', expected 'n+1' (a NIfTI-1 .nii; ANALYZE 7.5 files have no orientation and are not "
+      "read)";
     return false;
   }
+  return true;
+}
+
+// The fields at their nifti1.h offsets, in native byte order.
+void LoadFields(const unsigned char* b, bool s, Header& h)
+{
+  h.swapped = s;
   for (int i = 0; i < 8; ++i)
   {
     h.dim[i] = Load<std::int16_t>(b + 40 + 2 * i, s);
     h.pixdim[i] = Load<float>(b + 76 + 4 * i, s);
   }
-  if (h.dim[0] < 1 || h.dim[0] > 7)
-  {
-    error = "dim[0] is " + std::to_string(h.dim[0]) + ", expected 1 to 7 dimensions";
-    return false;
-  }
-  for (int i = 1; i <= h.dim[0]; ++i)
-  {
-    if (h.dim[i] < 1)
-    {
-      error = "dim[" + std::to_string(i) + "] is " + std::to_string(h.dim[i]) +
-        ", expected a size of at least 1";
-      return false;
-    }
-  }
-  for (int i = h.dim[0] + 1; i < 8; ++i)
-    h.dim[i] = 1; // unused dimensions are size 1, whatever the file says
   for (int i = 0; i < 3; ++i)
     h.intentP[i] = Load<float>(b + 56 + 4 * i, s);
   h.intentCode = Load<std::int16_t>(b + 68, s);
@@ -255,6 +158,27 @@ bool ParseHeader(const unsigned char* b, std::size_t size, Header& h, std::strin
       h.srow[i][j] = Load<float>(b + 280 + 16 * i + 4 * j, s);
   }
   h.intentName = Text(b + 328, 16);
+}
+
+// dim, datatype, bitpix and vox_offset make sense (unused dimensions become 1).
+bool CheckFields(Header& h, std::string& error)
+{
+  if (h.dim[0] < 1 || h.dim[0] > 7)
+  {
+    error = "dim[0] is " + std::to_string(h.dim[0]) + ", expected 1 to 7 dimensions";
+    return false;
+  }
+  for (int i = 1; i <= h.dim[0]; ++i)
+  {
+    if (h.dim[i] < 1)
+    {
+      error = "dim[" + std::to_string(i) + "] is " + std::to_string(h.dim[i]) +
+        ", expected a size of at least 1";
+      return false;
+    }
+  }
+  for (int i = h.dim[0] + 1; i < 8; ++i)
+    h.dim[i] = 1; // unused dimensions are size 1, whatever the file says
   const int bytes = BytesPerValue(h.datatype);
   if (bytes == 0)
   {
@@ -276,6 +200,17 @@ bool ParseHeader(const unsigned char* b, std::size_t size, Header& h, std::strin
     return false;
   }
   return true;
+}
+} // namespace
+
+bool ParseHeader(const unsigned char* b, std::size_t size, Header& h, std::string& error)
+{
+  h = Header();
+  bool swap = false;
+  if (!CheckIdentity(b, size, swap, error))
+    return false;
+  LoadFields(b, swap, h);
+  return CheckFields(h, error);
 }
 
 bool CountValues(
@@ -400,204 +335,5 @@ Eigen::Matrix3d PolarRotation(const Eigen::Matrix3d& a)
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
-Image::~Image()
-{
-  this->Release();
-}
-
-void Image::Release()
-{
-  if (this->OwnerIsMapping)
-    delete static_cast<MappedFile*>(this->Owner);
-  else
-    FreeMemory(this->Owner);
-  this->Owner = nullptr;
-  this->Values = nullptr;
-  this->OwnerIsMapping = false;
-}
-
-bool Image::OpenHeader(const std::string& path, std::string& error)
-{
-  this->Release();
-  const std::string why = Unreadable(path, this->DiskSize);
-  if (!why.empty())
-  {
-    error = why;
-    return false;
-  }
-  this->Compressed = IsGzip(path);
-  unsigned char bytes[kHeaderBytes];
-  std::size_t got = 0;
-  if (this->Compressed)
-  {
-    GzPtr gz(gzopen(path.c_str(), "rb"));
-    if (!gz)
-    {
-      error = "it cannot be opened as gzip";
-      return false;
-    }
-    got = static_cast<std::size_t>(GzRead(gz.get(), bytes, kHeaderBytes, error));
-    if (!error.empty())
-      return false;
-  }
-  else
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    got = f ? std::fread(bytes, 1, kHeaderBytes, f) : 0;
-    if (f)
-      std::fclose(f);
-  }
-  if (!ParseHeader(bytes, got, this->Info, error) ||
-    !CountValues(this->Info, this->VoxelCount, this->PerVoxel, error))
-  {
-    return false;
-  }
-  this->Bytes = BytesPerValue(this->Info.datatype);
-  const double slope = this->Info.sclSlope;
-  // nifti1.h: a slope of 0 means no scaling; a NaN slope (nibabel writes it) too.
-  this->Scaled = std::isfinite(slope) && slope != 0 &&
-    (slope != 1 || (std::isfinite(this->Info.sclInter) && this->Info.sclInter != 0));
-  this->Slope = this->Scaled ? slope : 1;
-  this->Inter = this->Scaled && std::isfinite(this->Info.sclInter) ? this->Info.sclInter : 0;
-  if (!this->Compressed)
-  {
-    const double needed = this->Info.voxOffset + static_cast<double>(this->ValueBytes());
-    if (static_cast<double>(this->DiskSize) < needed)
-    {
-      error = "it is truncated: " + std::to_string(this->DiskSize) + " bytes, but vox_offset " +
-        Number(this->Info.voxOffset) + " + " + std::to_string(this->ValueBytes()) +
-        " bytes of values (dim and datatype) need " + Number(needed);
-      return false;
-    }
-  }
-  return true;
-}
-
-bool Image::ReadValues(const std::string& path, double maxBytes, std::string& error)
-{
-  error.clear(); // the reads below stop at the first error they record
-  if (!this->OpenHeader(path, error))
-    return false;
-  const std::uint64_t total = this->ValueBytes();
-  const std::uint64_t offset = static_cast<std::uint64_t>(this->Info.voxOffset);
-  if (!this->Compressed)
-  {
-    auto mapped = std::make_unique<MappedFile>();
-    if (!mapped->Open(path, error))
-      return false;
-    if (mapped->Size() < offset + total)
-    {
-      error = "it is truncated: " + std::to_string(mapped->Size()) + " bytes, expected " +
-        std::to_string(offset + total);
-      return false;
-    }
-    this->Values = mapped->Data() + offset;
-    this->Owner = mapped.release();
-    this->OwnerIsMapping = true;
-    return true;
-  }
-  if (static_cast<double>(total) > maxBytes)
-  {
-    error = "its values need " + std::to_string(total) +
-      " bytes once decompressed, more than "
-      "the " +
-      Number(maxBytes) + " that are available";
-    return false;
-  }
-  GzPtr gz(gzopen(path.c_str(), "rb"));
-  if (!gz)
-  {
-    error = "it cannot be opened as gzip";
-    return false;
-  }
-  gzbuffer(gz.get(), 1 << 17);
-  // The header and extensions, then the values into a block that grows with what arrives.
-  unsigned char skip[4096];
-  std::uint64_t skipped = 0;
-  while (skipped < offset && error.empty())
-  {
-    const std::uint64_t n =
-      GzRead(gz.get(), skip, std::min<std::uint64_t>(sizeof skip, offset - skipped), error);
-    if (n == 0)
-      break;
-    skipped += n;
-  }
-  std::uint64_t have = 0, capacity = 0;
-  unsigned char* block = nullptr;
-  while (skipped == offset && have < total && error.empty())
-  {
-    if (have == capacity)
-    {
-      const std::uint64_t grown =
-        std::min<std::uint64_t>(total, std::max<std::uint64_t>(capacity * 2, 1 << 24));
-      void* moved = GrowMemory(block, static_cast<std::size_t>(grown));
-      if (!moved)
-      {
-        FreeMemory(block);
-        error = "there is not enough memory for its " + std::to_string(total) + " value bytes";
-        return false;
-      }
-      block = static_cast<unsigned char*>(moved);
-      capacity = grown;
-    }
-    const std::uint64_t n = GzRead(gz.get(), block + have, capacity - have, error);
-    if (n == 0)
-      break;
-    have += n;
-  }
-  unsigned char extra = 0;
-  const bool longer = error.empty() && have == total && GzRead(gz.get(), &extra, 1, error) > 0;
-  if (!error.empty() || skipped + have != offset + total || longer)
-  {
-    FreeMemory(block);
-    if (error.empty())
-    {
-      error = longer
-        ? "its decompressed stream is longer than vox_offset + the " + std::to_string(total) +
-          " value bytes that dim and datatype give: the header is wrong"
-        : "it is truncated: the decompressed stream ends after " + std::to_string(skipped + have) +
-          " bytes, expected vox_offset + values = " + std::to_string(offset + total);
-    }
-    else
-    {
-      error = "it is truncated or corrupt: " + error;
-    }
-    return false;
-  }
-  this->Values = block;
-  this->Owner = block;
-  this->OwnerIsMapping = false;
-  return true;
-}
-
-double Image::Raw(std::uint64_t voxel, std::uint64_t component) const
-{
-  const unsigned char* p =
-    this->Values + (component * this->VoxelCount + voxel) * static_cast<std::uint64_t>(this->Bytes);
-  const bool s = this->Info.swapped;
-  switch (this->Info.datatype)
-  {
-    case UInt8:
-      return p[0];
-    case Int8:
-      return static_cast<signed char>(p[0]);
-    case Int16:
-      return Load<std::int16_t>(p, s);
-    case UInt16:
-      return Load<std::uint16_t>(p, s);
-    case Int32:
-      return Load<std::int32_t>(p, s);
-    case UInt32:
-      return Load<std::uint32_t>(p, s);
-    case Int64:
-      return static_cast<double>(Load<std::int64_t>(p, s));
-    case UInt64:
-      return static_cast<double>(Load<std::uint64_t>(p, s));
-    case Float32:
-      return Load<float>(p, s);
-    default:
-      return Load<double>(p, s);
-  }
-}
 } // namespace nifti
 } // namespace dti

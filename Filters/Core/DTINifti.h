@@ -160,6 +160,8 @@ public:
 
 private:
   void Release();
+  bool MapValues(const std::string& path, std::string& error);
+  bool InflateValues(const std::string& path, double maxBytes, std::string& error);
   Header Info;
   bool Compressed = false;
   bool Scaled = false;
