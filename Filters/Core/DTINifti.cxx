@@ -312,6 +312,14 @@ bool VoxelToWorld(const Header& h, Eigen::Matrix4d& m, MatrixSource& source, std
     warning = "neither sform_code nor qform_code is set: the voxels are placed by pixdim alone "
               "(origin 0, axes x, y, z), as nifti1_io does; the world position is unknown";
   }
+  const int units = h.xyztUnits & 0x07; // nifti1.h: 1 meter, 2 millimetre, 3 micron
+  if (units == 1 || units == 3)
+  {
+    warning += std::string(warning.empty() ? "" : "; ") + "xyzt_units says " +
+      (units == 1 ? "metres" : "microns") +
+      ": the matrix is used as written, in millimetres as diffusion tools assume (nibabel "
+      "does not rescale either)";
+  }
   const std::string which = std::string(MatrixSourceName(source));
   if (!m.allFinite())
   {

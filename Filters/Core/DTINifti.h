@@ -93,7 +93,8 @@ const char* MatrixSourceName(MatrixSource source); ///< "sform", "qform", "pixdi
 Eigen::Matrix4d QFormMatrix(const Header& header);
 
 /// The voxel-to-world 4x4 in RAS mm: the sform when sform_code > 0, else the qform when
-/// qform_code > 0, else diag(pixdim[1..3]) at the origin (`warning` then says so). False with
+/// qform_code > 0, else diag(pixdim[1..3]) at the origin (`warning` then says so; it also says
+/// when xyzt_units declares metres or microns, which are not rescaled). False with
 /// `error` when the matrix has a NaN or Inf, or its 3x3 is singular (a zero column, or
 /// |det| < 1e-6 of the product of its column lengths).
 bool VoxelToWorld(const Header& header, Eigen::Matrix4d& matrix, MatrixSource& source,

@@ -204,6 +204,11 @@ TEST(Nifti, SformBeforeQformBeforePixdim)
   EXPECT_EQ(source, nii::MatrixSource::PixDim);
   EXPECT_EQ(m(2, 2), 4);
   EXPECT_NE(warning.find("pixdim"), std::string::npos);
+  h.Put<std::int16_t>(254, 1);
+  h.bytes[123] = 1; // xyzt_units: metres
+  ASSERT_TRUE(Parse(h, out, error));
+  ASSERT_TRUE(nii::VoxelToWorld(out, m, source, warning, error));
+  EXPECT_NE(warning.find("metres"), std::string::npos) << warning;
 }
 
 TEST(Nifti, SingularOrNaNMatrix)
