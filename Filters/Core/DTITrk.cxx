@@ -425,8 +425,17 @@ bool ParseTrkBody(const unsigned char* data, std::size_t size, const std::string
       }
       float* q = points + 3 * vertices++;
       for (int r = 0; r < 3; ++r)
+      {
         q[r] = static_cast<float>(
           toRas(r, 0) * p[0] + toRas(r, 1) * p[1] + toRas(r, 2) * p[2] + toRas(r, 3));
+        if (!std::isfinite(q[r]))
+        {
+          error = name + ": streamline " + std::to_string(line) + ", point " +
+            std::to_string(k) + " leaves the float range in RAS (voxel size and vox_to_ras " +
+            "scale it past 3.4e38)";
+          return false;
+        }
+      }
       for (std::size_t s = 0; s < ns; ++s)
         scalars.Push(LoadFloat(data + at + 12 + 4 * s, swap));
     }

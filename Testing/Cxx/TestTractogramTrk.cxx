@@ -348,6 +348,13 @@ TEST(TractogramTrk, BadInputsSayWhatIsWrong)
     expect(f.bytes, "vox_to_ras has NaN");
   }
   {
+    TrkFile f; // finite voxmm that 1e-30 mm voxels scale past the float range
+    for (int i = 0; i < 3; ++i)
+      f.Float(12 + 4 * i, 1e-30f);
+    f.Line({ 1e10f, 1, 1 }, 1);
+    expect(f.bytes, "leaves the float range in RAS");
+  }
+  {
     TrkFile f = ok;
     f.Name(948, "RRS", 3);
     expect(f.bytes, "voxel_order 'RRS'");

@@ -55,3 +55,18 @@ target_compile_options(FuzzTrx PRIVATE -fsanitize=fuzzer,address -fno-omit-frame
 target_link_options(FuzzTrx PRIVATE -fsanitize=fuzzer,address)
 target_link_libraries(FuzzTrx PRIVATE ZLIB::ZLIB)
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus-trx")
+
+# The .tck/.tsf and .trk parsers of the core (VTK-free), with a write-and-parse-again round
+# trip. Seeds: Testing/Fuzz/corpus/tck, Testing/Fuzz/corpus/trk (make_tractogram_corpus.py).
+#   build-fuzz/FuzzTck -max_total_time=600 -rss_limit_mb=2048 build-fuzz/corpus-tck \
+#     Testing/Fuzz/corpus/tck
+foreach (format IN ITEMS Tck Trk)
+  add_executable(Fuzz${format} Fuzz${format}.cxx "${core}/DTITck.cxx" "${core}/DTITrk.cxx"
+    "${core}/DTITractogram.cxx" "${core}/DTIMemory.cxx" "${core}/DTIMappedFile.cxx")
+  target_include_directories(Fuzz${format} PRIVATE "${core}")
+  target_compile_options(Fuzz${format} PRIVATE -fsanitize=fuzzer,address -fno-omit-frame-pointer)
+  target_link_options(Fuzz${format} PRIVATE -fsanitize=fuzzer,address)
+  target_link_libraries(Fuzz${format} PRIVATE Eigen3::Eigen)
+  string(TOLOWER "${format}" lower)
+  file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus-${lower}")
+endforeach ()
