@@ -70,3 +70,16 @@ foreach (format IN ITEMS Tck Trk)
   string(TOLOWER "${format}" lower)
   file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus-${lower}")
 endforeach ()
+
+# The NIfTI-1 core (header, matrix, .nii mapping and .nii.gz inflation, layouts and their check
+# against the values). Seeds: Testing/Fuzz/corpus/nifti (make_nifti_corpus.py).
+#   build-fuzz/FuzzNifti -max_total_time=600 -rss_limit_mb=2048 build-fuzz/corpus-nifti \
+#     Testing/Fuzz/corpus/nifti
+add_executable(FuzzNifti FuzzNifti.cxx "${core}/DTINifti.cxx" "${core}/DTINiftiImage.cxx"
+  "${core}/DTINiftiTensors.cxx" "${core}/DTITensor.cxx" "${core}/DTIMemory.cxx"
+  "${core}/DTIMappedFile.cxx")
+target_include_directories(FuzzNifti PRIVATE "${core}")
+target_compile_options(FuzzNifti PRIVATE -fsanitize=fuzzer,address -fno-omit-frame-pointer)
+target_link_options(FuzzNifti PRIVATE -fsanitize=fuzzer,address)
+target_link_libraries(FuzzNifti PRIVATE Eigen3::Eigen ZLIB::ZLIB)
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus-nifti")
