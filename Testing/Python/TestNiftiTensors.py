@@ -319,5 +319,23 @@ for name, expected in (("fa.nii", mrtrix_fa[..., None]), ("dwi.nii.gz", np.asarr
 opened = simple.OpenDataFile(path("fsl_tensor.nii.gz"))
 check(opened.GetXMLName() == "DTINiftiReader",
       "OpenDataFile picks DTINiftiReader for .nii.gz (before ParaView's NIfTIReader)")
-simple.Delete(opened)
+can_read = simple.servermanager.vtkSMReaderFactory.CanReadFile
+check(can_read(path("fsl_tensor.nii.gz"), opened.SMProxy) and can_read(path("dt.mif"),
+      opened.SMProxy) == 0, "CanReadFile: yes for NIfTI (by its header), no for a .mif")
+
+# A state file round trip keeps the properties.
+opened.TensorLayout = "Lower Triangle (NIfTI, DIPY)"
+opened.TensorFrame = "World"
+opened.OutputSpace = "Voxel Space"
+opened.NonFiniteSamples = "Replace With Zero"
+state = os.path.join(work, "NiftiTensors.pvsm")
+simple.SaveState(state)
+simple.ResetSession()
+simple = dtitest.load_plugin()
+simple.LoadState(state)
+restored = [p for p in simple.GetSources().values() if p.GetXMLName() == "DTINiftiReader"][0]
+check(restored.TensorLayout == "Lower Triangle (NIfTI, DIPY)" and restored.TensorFrame == "World"
+      and restored.OutputSpace == "Voxel Space" and restored.NonFiniteSamples ==
+      "Replace With Zero" and os.path.samefile(restored.FileName, path("fsl_tensor.nii.gz")),
+      "state file round trip")
 dtitest.finish()
