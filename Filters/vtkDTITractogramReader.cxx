@@ -222,27 +222,23 @@ std::string StemOf(const std::string& path)
 }
 } // namespace
 
-int vtkDTITractogramReader::RequestData(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+bool vtkDTITractogramReader::CheckFile(std::string& format)
 {
-  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  output->Initialize();
-  this->SetErrorCode(vtkErrorCode::NoError);
   if (!this->FileName || !*this->FileName)
   {
     vtkErrorMacro("No file name: set FileName to a .tck, .trk or .trx file.");
     this->SetErrorCode(vtkErrorCode::NoFileNameError);
-    return 1;
+    return false;
   }
   const std::string path = this->FileName;
-  const std::string format = dti::TractogramFormatOf(path);
+  format = dti::TractogramFormatOf(path);
   if (format.empty())
   {
     vtkErrorMacro("Cannot read '" << path
                                   << "': the name does not end in .tck, .trk or .trx (and it is "
                                      "not a .trx directory with a header.json).");
     this->SetErrorCode(vtkErrorCode::UnrecognizedFileTypeError);
-    return 1;
+    return false;
   }
   // The output holds about the file's points plus a third for the connectivity: refused
   // before anything is read when that cannot fit (the parsers check their own columns too).
@@ -253,8 +249,21 @@ int vtkDTITractogramReader::RequestData(
   {
     vtkErrorMacro("Cannot read '" << path << "': " << error << ".");
     this->SetErrorCode(vtkErrorCode::OutOfDiskSpaceError);
-    return 1;
+    return false;
   }
+  return true;
+}
+
+int vtkDTITractogramReader::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  output->Initialize();
+  this->SetErrorCode(vtkErrorCode::NoError);
+  std::string format, error;
+  if (!this->CheckFile(format))
+    return 1;
+  const std::string path = this->FileName;
   std::vector<std::string> warnings;
   dti::TractReadOptions options;
   options.memoryLimit = dtivtk::MemoryBudget();
@@ -279,28 +288,8 @@ int vtkDTITractogramReader::RequestData(
     return 1;
   }
   dti::TractArray tsf;
-  const bool wantTsf = this->ScalarFileName && *this->ScalarFileName;
-  if (wantTsf && format != "tck")
-    vtkWarningMacro("ScalarFileName is for .tck files; '" << path << "' is a ." << format
-                                                          << ": the .tsf is not read.");
-  else if (wantTsf)
-  {
-    warnings.clear();
-    if (!dti::ReadTsf(this->ScalarFileName, t, tsf, error, options))
-    {
-      if (error != "aborted")
-      {
-        vtkErrorMacro("Cannot read the track scalar file '" << this->ScalarFileName
-                                                            << "' of '" << path << "': "
-                                                            << error << ".");
-        this->SetErrorCode(vtkErrorCode::FileFormatError);
-      }
-      return 1;
-    }
-    for (std::size_t w = 0; w < warnings.size() && w < 10; ++w)
-      vtkWarningMacro(<< warnings[w]);
-    tsf.name = StemOf(this->ScalarFileName);
-  }
+  if (!this->ReadScalars(path, format, t, tsf, options))
+    return 1;
   try
   {
     vtkNew<vtkPolyData> fibers;
@@ -325,6 +314,36 @@ int vtkDTITractogramReader::RequestData(
   }
   this->UpdateProgress(1.0);
   return 1;
+}
+
+bool vtkDTITractogramReader::ReadScalars(const std::string& path, const std::string& format,
+  const dti::Tractogram& t, dti::TractArray& tsf, dti::TractReadOptions& options)
+{
+  if (!this->ScalarFileName || !*this->ScalarFileName)
+    return true;
+  if (format != "tck")
+  {
+    vtkWarningMacro("ScalarFileName is for .tck files; '" << path << "' is a ." << format
+                                                          << ": the .tsf is not read.");
+    return true;
+  }
+  std::vector<std::string> warnings;
+  options.warnings = &warnings;
+  std::string error;
+  if (!dti::ReadTsf(this->ScalarFileName, t, tsf, error, options))
+  {
+    if (error != "aborted")
+    {
+      vtkErrorMacro("Cannot read the track scalar file '" << this->ScalarFileName << "' of '"
+                                                          << path << "': " << error << ".");
+      this->SetErrorCode(vtkErrorCode::FileFormatError);
+    }
+    return false;
+  }
+  for (std::size_t w = 0; w < warnings.size() && w < 10; ++w)
+    vtkWarningMacro(<< warnings[w]);
+  tsf.name = StemOf(this->ScalarFileName);
+  return true;
 }
 
 bool vtkDTITractogramReader::Assemble(

@@ -32,6 +32,7 @@ namespace dti
 {
 struct Tractogram;
 struct TractArray;
+struct TractReadOptions;
 }
 
 class DTIFIBERSFILTERS_EXPORT vtkDTITractogramReader : public vtkPolyDataAlgorithm
@@ -68,6 +69,15 @@ protected:
   /// offsets, arrays or groups break the DTITractogram.h contract. Throws std::bad_alloc.
   bool Assemble(dti::Tractogram& t, dti::TractArray& tsf, vtkPolyData* fibers,
     std::string& error);
+
+  /// A file name is set, names a tractogram format (`format`) and its output fits the memory
+  /// budget; otherwise false after one vtkErrorMacro.
+  bool CheckFile(std::string& format);
+
+  /// The .tsf of ScalarFileName into `tsf` when it is set (and the file a .tck); false after
+  /// an error (or an abort).
+  bool ReadScalars(const std::string& path, const std::string& format, const dti::Tractogram& t,
+    dti::TractArray& tsf, dti::TractReadOptions& options);
 
   char* FileName = nullptr;
   char* ScalarFileName = nullptr;

@@ -260,14 +260,13 @@ bool ReferenceFromBounds(const double bounds[6], dti::TractReference& ref, std::
 
 namespace
 {
-// The streamlines of `input`: every line cell's points in order, its point and cell arrays
-// (FiberId and group_ arrays aside; all float32 for .trk). Throws std::bad_alloc.
-void Collect(vtkPolyData* input, const std::string& format, dti::Tractogram& t,
-  std::vector<std::string>& skipped)
+// The point ids of every line cell in order (their offsets into t.offsets) and the lines' cell
+// ids. Throws std::bad_alloc.
+void LineIds(vtkPolyData* input, dti::Tractogram& t, std::vector<vtkIdType>& pointIds,
+  std::vector<vtkIdType>& cellIds)
 {
   vtkCellArray* lines = input->GetLines();
   const vtkIdType nLines = lines ? lines->GetNumberOfCells() : 0;
-  std::vector<vtkIdType> pointIds, cellIds;
   pointIds.reserve(lines ? static_cast<std::size_t>(lines->GetNumberOfConnectivityIds()) : 0);
   cellIds.reserve(static_cast<std::size_t>(nLines));
   if (!t.offsets.ReserveExactly(static_cast<std::size_t>(nLines) + 1) || !t.offsets.Push(0))
@@ -286,6 +285,15 @@ void Collect(vtkPolyData* input, const std::string& format, dti::Tractogram& t,
       t.offsets.Push(pointIds.size());
     }
   }
+}
+
+// The streamlines of `input`: every line cell's points in order, its point and cell arrays
+// (FiberId and group_ arrays aside; all float32 for .trk). Throws std::bad_alloc.
+void Collect(vtkPolyData* input, const std::string& format, dti::Tractogram& t,
+  std::vector<std::string>& skipped)
+{
+  std::vector<vtkIdType> pointIds, cellIds;
+  LineIds(input, t, pointIds, cellIds);
   vtkDataArray* points = input->GetPoints() ? input->GetPoints()->GetData() : nullptr;
   const bool single = !points || points->GetDataType() == VTK_FLOAT;
   if (points)

@@ -76,11 +76,80 @@ struct MrtrixHeader
   std::size_t dataOffset = 0; ///< first byte of the body
   std::vector<TractHeaderEntry> entries;
   long long count = -1; ///< the "count" key, -1 when absent
+  bool haveType = false, haveFile = false;
 };
 
-// Reads the header up to END; on failure `error` names the file and the line.
-// `data` holds the file's first `size` bytes (all of it, or enough for the header); the file
-// has `fileSize` bytes (0: `size`).
+// One "key: value" line of the header into `header`; false with `error` on a line that is not
+// one or a datatype / file this reader cannot use.
+bool ParseEntry(const std::string& content, std::size_t line, const std::string& name,
+  std::size_t fileSize, MrtrixHeader& header, std::string& error)
+{
+  const std::size_t colon = content.find(':');
+  if (colon == std::string::npos)
+  {
+    error = name + ": header line " + std::to_string(line) + " ('" + content.substr(0, 60) +
+      "') is not 'key: value'";
+    return false;
+  }
+  TractHeaderEntry entry;
+  entry.key = Trim(content.substr(0, colon));
+  entry.text = Trim(content.substr(colon + 1));
+  if (entry.key == "datatype")
+  {
+    if (entry.text != "Float32LE" && entry.text != "Float32BE")
+    {
+      error = name + ": datatype is '" + entry.text + "', expected Float32LE or Float32BE";
+      return false;
+    }
+    header.swap = (entry.text == "Float32LE") != HostIsLittleEndian();
+    header.haveType = true;
+  }
+  else if (entry.key == "file")
+  {
+    std::istringstream in(entry.text);
+    std::string dot;
+    unsigned long long offset = 0;
+    if (!(in >> dot >> offset) || dot != ".")
+    {
+      error = name + ": 'file: " + entry.text +
+        "' is not supported, expected 'file: . OFFSET' (the data in the same file)";
+      return false;
+    }
+    header.dataOffset = offset > fileSize ? fileSize + 1 : static_cast<std::size_t>(offset);
+    header.haveFile = true;
+  }
+  else
+  {
+    entry.numbers = NumbersOf(entry.text);
+    if (entry.key == "count" && entry.numbers.size() == 1 && entry.numbers[0] >= 0)
+      header.count = static_cast<long long>(std::min(entry.numbers[0], 9e18));
+  }
+  header.entries.push_back(std::move(entry));
+  return true;
+}
+
+// After END at byte `end` (`lines` lines read): the keys a body needs, and its offset.
+bool CheckHeader(const MrtrixHeader& header, bool ended, std::size_t lines, std::size_t end,
+  std::size_t fileSize, const std::string& name, std::string& error)
+{
+  if (!ended)
+    error = name + (lines == 0 ? ": empty file, expected an MRtrix3 header"
+                               : ": the header has no END line (truncated file?)");
+  else if (!header.haveType || !header.haveFile)
+    error = name + ": the header lacks '" + (header.haveType ? "file: . OFFSET" : "datatype") +
+      "'";
+  else if (header.dataOffset > fileSize)
+    error = name + ": the data offset " + std::to_string(header.dataOffset) +
+      " is past the end of the file (" + std::to_string(fileSize) + " bytes)";
+  else if (header.dataOffset < end)
+    error = name + ": the data offset " + std::to_string(header.dataOffset) +
+      " is inside the header (which ends at byte " + std::to_string(end) + ")";
+  return error.empty();
+}
+
+// Reads the header up to END; on failure `error` names the file and the line. `data` holds the
+// file's first `size` bytes (all of it, or enough for the header); the file has `fileSize`
+// bytes (0: `size`).
 bool ParseMrtrixHeader(const unsigned char* data, std::size_t size, const std::string& name,
   const char* magic, MrtrixHeader& header, std::string& error, std::size_t fileSize = 0)
 {
@@ -88,7 +157,8 @@ bool ParseMrtrixHeader(const unsigned char* data, std::size_t size, const std::s
     fileSize = size;
   const char* text = reinterpret_cast<const char*>(data);
   std::size_t at = 0, line = 0;
-  bool ended = false, haveType = false, haveFile = false;
+  bool ended = false;
+  error.clear();
   while (at < size && !ended)
   {
     const void* newline = std::memchr(text + at, '\n', size - at);
@@ -97,88 +167,18 @@ bool ParseMrtrixHeader(const unsigned char* data, std::size_t size, const std::s
     const std::size_t next = static_cast<const char*>(newline) - text;
     const std::string content = Trim(std::string(text + at, next - at));
     at = next + 1;
-    ++line;
-    if (line == 1)
+    if (++line == 1 && content != magic)
     {
-      if (content != magic)
-      {
-        error = name + ": the first line is not '" + magic + "' (not an MRtrix3 " +
-          (std::string(magic) == kTracksMagic ? ".tck" : ".tsf") + " file)";
-        return false;
-      }
-      continue;
-    }
-    if (content == "END")
-    {
-      ended = true;
-      break;
-    }
-    if (content.empty())
-      continue;
-    const std::size_t colon = content.find(':');
-    if (colon == std::string::npos)
-    {
-      error = name + ": header line " + std::to_string(line) + " ('" + content.substr(0, 60) +
-        "') is not 'key: value'";
+      error = name + ": the first line is not '" + magic + "' (not an MRtrix3 " +
+        (std::string(magic) == kTracksMagic ? ".tck" : ".tsf") + " file)";
       return false;
     }
-    TractHeaderEntry entry;
-    entry.key = Trim(content.substr(0, colon));
-    entry.text = Trim(content.substr(colon + 1));
-    if (entry.key == "datatype")
-    {
-      if (entry.text != "Float32LE" && entry.text != "Float32BE")
-      {
-        error = name + ": datatype is '" + entry.text + "', expected Float32LE or Float32BE";
-        return false;
-      }
-      header.swap = (entry.text == "Float32LE") != HostIsLittleEndian();
-      haveType = true;
-    }
-    else if (entry.key == "file")
-    {
-      std::istringstream in(entry.text);
-      std::string dot;
-      unsigned long long offset = 0;
-      if (!(in >> dot >> offset) || dot != ".")
-      {
-        error = name + ": 'file: " + entry.text +
-          "' is not supported, expected 'file: . OFFSET' (the data in the same file)";
-        return false;
-      }
-      header.dataOffset =
-        offset > fileSize ? fileSize + 1 : static_cast<std::size_t>(offset);
-      haveFile = true;
-    }
-    else
-    {
-      entry.numbers = NumbersOf(entry.text);
-      if (entry.key == "count" && entry.numbers.size() == 1 && entry.numbers[0] >= 0)
-        header.count = static_cast<long long>(std::min(entry.numbers[0], 9e18));
-    }
-    header.entries.push_back(std::move(entry));
+    ended = content == "END";
+    if (line > 1 && !ended && !content.empty() &&
+      !ParseEntry(content, line, name, fileSize, header, error))
+      return false;
   }
-  if (!ended)
-  {
-    error = name + (line == 0 ? ": empty file, expected an MRtrix3 header"
-                              : ": the header has no END line (truncated file?)");
-    return false;
-  }
-  if (!haveType || !haveFile)
-  {
-    error = name + ": the header lacks '" + (haveType ? "file: . OFFSET" : "datatype") + "'";
-    return false;
-  }
-  if (header.dataOffset < at || header.dataOffset > fileSize)
-  {
-    error = name + ": the data offset " + std::to_string(header.dataOffset) +
-      (header.dataOffset > fileSize ? " is past the end of the file (" + std::to_string(fileSize) +
-            " bytes)"
-                                : " is inside the header (which ends at byte " +
-            std::to_string(at) + ")");
-    return false;
-  }
-  return true;
+  return CheckHeader(header, ended, line, at, fileSize, name, error);
 }
 
 // "x.tck: vertex 12 (byte 4096)": where a body value is, for errors.
@@ -217,6 +217,32 @@ struct BodySource
 
 // Triplets read from the source between two looks at the progress callback (1 MiB).
 constexpr std::size_t kBlock = 87381;
+
+// After the body: an end marker was there, the last streamline's vertices without a NaN kept
+// (with a warning), the column's size set.
+bool EndBody(bool ended, std::uint64_t vertices, std::size_t end, const std::string& name,
+  Tractogram& out, std::string& error, const TractReadOptions& options)
+{
+  if (!ended)
+  {
+    error = name + ": the data end at byte " + std::to_string(end) +
+      " without the Inf triplet that ends a .tck file (truncated file?)";
+    return false;
+  }
+  const std::uint64_t last = out.offsets[out.offsets.Size() - 1];
+  if (vertices > last)
+  {
+    Warn(options, name + ": the last streamline (" + std::to_string(vertices - last) +
+        " vertices) has no NaN triplet before the end of the file; kept");
+    if (!out.offsets.Push(vertices))
+    {
+      error = name + ": not enough memory for the streamline offsets";
+      return false;
+    }
+  }
+  out.positions.bytes.Resize(static_cast<std::size_t>(vertices) * 12);
+  return true;
+}
 
 // Reads the triplets of a .tck body into `out`; false with `error` on a bad triplet, a missing
 // end marker or when aborted.
@@ -280,25 +306,7 @@ bool ParseTckBody(BodySource& source, std::size_t bytes, std::size_t offset,
       return false;
     }
   }
-  if (!ended)
-  {
-    error = name + ": the data end at byte " + std::to_string(offset + bytes) +
-      " without the Inf triplet that ends a .tck file (truncated file?)";
-    return false;
-  }
-  if (vertices > out.offsets[out.offsets.Size() - 1])
-  {
-    Warn(options, name + ": the last streamline (" +
-        std::to_string(vertices - out.offsets[out.offsets.Size() - 1]) +
-        " vertices) has no NaN triplet before the end of the file; kept");
-    if (!out.offsets.Push(vertices))
-    {
-      error = name + ": not enough memory for the streamline offsets";
-      return false;
-    }
-  }
-  out.positions.bytes.Resize(static_cast<std::size_t>(vertices) * 12);
-  return true;
+  return EndBody(ended, vertices, offset + bytes, name, out, error, options);
 }
 } // namespace
 
@@ -403,6 +411,60 @@ bool ReadTck(const std::string& path, Tractogram& out, std::string& error,
   return ok;
 }
 
+namespace
+{
+std::string LengthOf(const Tractogram& fibers, std::size_t s)
+{
+  return std::to_string(fibers.offsets[s + 1] - fibers.offsets[s]);
+}
+
+// The `count` values of a .tsf body at `body` into `values`, checked against the streamlines
+// of `fibers` (each NaN ends one, which must then have all its values); `written` counts them.
+bool TsfValues(const unsigned char* body, std::size_t count, std::size_t offset, bool swap,
+  const std::string& name, const Tractogram& fibers, std::uint32_t* values, std::size_t& written,
+  std::string& error)
+{
+  const std::size_t streamlines = fibers.Streamlines();
+  std::size_t streamline = 0;
+  bool ended = false;
+  for (std::size_t i = 0; i < count && !ended; ++i)
+  {
+    const std::uint32_t v = Load32(body + 4 * i, swap);
+    const bool past = streamline >= streamlines;
+    if (!NonFiniteBits(v) && (past || written >= fibers.offsets[streamline + 1]))
+      error = Where(name, i, offset + 4 * i) + ": more values than the " +
+        (past ? std::to_string(streamlines) + " streamlines"
+              : LengthOf(fibers, streamline) + " vertices of streamline " +
+              std::to_string(streamline)) +
+        " of the tractogram (a .tsf of another .tck?)";
+    else if (NaNBits(v) && (past || written != fibers.offsets[streamline + 1]))
+      error = Where(name, i, offset + 4 * i) + ": streamline " + std::to_string(streamline) +
+        " ends after " + std::to_string(past ? 0 : written - fibers.offsets[streamline]) +
+        " values, the tractogram has " +
+        (past ? "only " + std::to_string(streamlines) + " streamlines"
+              : LengthOf(fibers, streamline) + " vertices there") +
+        " (a .tsf of another .tck?)";
+    if (!error.empty())
+      return false;
+    if (!NonFiniteBits(v))
+      values[written++] = v;
+    else if (InfBits(v))
+      ended = true;
+    else
+      ++streamline;
+  }
+  // tcksample ends a .tsf after the last NaN, without the Inf that ends a .tck: both are fine
+  // when every streamline is complete.
+  if (streamline != streamlines)
+    error = name + (ended ? ": " + std::to_string(streamline) +
+                        " streamlines of values, the tractogram has " +
+                        std::to_string(streamlines) + " (a .tsf of another .tck?)"
+                          : ": the values end after " + std::to_string(streamline) + " of the " +
+                        std::to_string(streamlines) + " streamlines (truncated file?)");
+  return error.empty();
+}
+} // namespace
+
 bool ParseTsf(const unsigned char* data, std::size_t size, const std::string& name,
   const Tractogram& fibers, TractArray& out, std::string& error, const TractReadOptions& options)
 {
@@ -410,9 +472,7 @@ bool ParseTsf(const unsigned char* data, std::size_t size, const std::string& na
   MrtrixHeader header;
   if (!ParseMrtrixHeader(data, size, name, kScalarsMagic, header, error))
     return false;
-  const std::size_t vertices = fibers.Vertices(), streamlines = fibers.Streamlines();
-  const unsigned char* body = data + header.dataOffset;
-  const std::size_t count = (size - header.dataOffset) / 4;
+  const std::size_t vertices = fibers.Vertices();
   // Exactly the tractogram's vertices: a longer body is refused below, before it is copied.
   if (!FitsLimit(options, 4.0 * vertices, name, error) || !out.bytes.ReserveExactly(4 * vertices))
   {
@@ -420,62 +480,11 @@ bool ParseTsf(const unsigned char* data, std::size_t size, const std::string& na
       error = name + ": not enough memory for " + std::to_string(vertices) + " values";
     return false;
   }
-  std::uint32_t* values = reinterpret_cast<std::uint32_t*>(out.bytes.Data());
-  std::size_t streamline = 0, written = 0;
-  bool ended = false;
-  for (std::size_t i = 0; i < count && !ended; ++i)
-  {
-    const std::uint32_t v = Load32(body + 4 * i, header.swap);
-    if (!NonFiniteBits(v))
-    {
-      if (streamline >= streamlines || written >= fibers.offsets[streamline + 1])
-      {
-        error = Where(name, i, header.dataOffset + 4 * i) + ": more values than the " +
-          (streamline >= streamlines ? std::to_string(streamlines) + " streamlines"
-                                     : std::to_string(fibers.offsets[streamline + 1] -
-                                         fibers.offsets[streamline]) +
-                 " vertices of streamline " + std::to_string(streamline)) +
-          " of the tractogram (a .tsf of another .tck?)";
-        return false;
-      }
-      values[written++] = v;
-      continue;
-    }
-    if (InfBits(v))
-    {
-      ended = true;
-      continue;
-    }
-    // NaN: the end of a streamline, which must have had all its values.
-    if (streamline >= streamlines || written != fibers.offsets[streamline + 1])
-    {
-      error = Where(name, i, header.dataOffset + 4 * i) + ": streamline " +
-        std::to_string(streamline) + " ends after " +
-        std::to_string(streamline < streamlines ? written - fibers.offsets[streamline] : 0) +
-        " values, the tractogram has " +
-        (streamline < streamlines ? std::to_string(fibers.offsets[streamline + 1] -
-                                      fibers.offsets[streamline]) +
-              " vertices there"
-                                  : "only " + std::to_string(streamlines) + " streamlines") +
-        " (a .tsf of another .tck?)";
-      return false;
-    }
-    ++streamline;
-  }
-  // tcksample ends a .tsf after the last NaN, without the Inf that ends a .tck: both are fine
-  // when every streamline is complete.
-  if (!ended && streamline != streamlines)
-  {
-    error = name + ": the values end after " + std::to_string(streamline) + " of the " +
-      std::to_string(streamlines) + " streamlines (truncated file?)";
+  std::size_t written = 0;
+  if (!TsfValues(data + header.dataOffset, (size - header.dataOffset) / 4, header.dataOffset,
+        header.swap, name, fibers, reinterpret_cast<std::uint32_t*>(out.bytes.Data()), written,
+        error))
     return false;
-  }
-  if (streamline != streamlines)
-  {
-    error = name + ": " + std::to_string(streamline) + " streamlines of values, the tractogram has " +
-      std::to_string(streamlines) + " (a .tsf of another .tck?)";
-    return false;
-  }
   out.components = 1;
   out.type = TractValueType::Float32;
   out.bytes.Resize(4 * written);
@@ -491,152 +500,4 @@ bool ReadTsf(const std::string& path, const Tractogram& fibers, TractArray& out,
   return ParseTsf(file.Data(), file.Size(), path, fibers, out, error, options);
 }
 
-namespace
-{
-// The header text of a .tck/.tsf with `in`'s own keys (but the ones this writer sets), the
-// count, Float32LE and the data offset, which counts its own digits.
-std::string MrtrixHeaderText(const char* magic, const Tractogram& in, bool withCount)
-{
-  std::string keys = std::string(magic) + "\n";
-  for (const TractHeaderEntry& entry : in.header)
-  {
-    if (entry.key.empty() || entry.key == "datatype" || entry.key == "file" ||
-      entry.key == "count" || entry.key == "END")
-      continue;
-    std::string value = entry.text;
-    for (char& c : value)
-      if (c == '\n' || c == '\r')
-        c = ' ';
-    std::string key = entry.key;
-    for (char& c : key)
-      if (c == '\n' || c == '\r' || c == ':')
-        c = '_';
-    keys += key + ": " + value + "\n";
-  }
-  if (withCount)
-    keys += "count: " + std::to_string(in.Streamlines()) + "\n";
-  keys += "datatype: Float32LE\n";
-  std::size_t offset = keys.size() + 16;
-  for (;;)
-  {
-    const std::string text = keys + "file: . " + std::to_string(offset) + "\nEND\n";
-    if (text.size() == offset)
-      return text;
-    offset = text.size();
-  }
-}
-
-// Appends float32 values (LE) through a 1 MiB buffer.
-class FloatSink
-{
-public:
-  explicit FloatSink(OutputFile& file) : File(file) { this->Buffer.reserve(kValues); }
-  bool Put(float value)
-  {
-    this->Buffer.push_back(FloatToBits(value));
-    return this->Buffer.size() < kValues || this->Flush();
-  }
-  bool Flush()
-  {
-    if (!HostIsLittleEndian())
-      for (std::uint32_t& v : this->Buffer)
-        v = Swap32(v);
-    const bool ok = this->File.Write(this->Buffer.data(), 4 * this->Buffer.size());
-    this->Buffer.clear();
-    return ok;
-  }
-
-private:
-  static constexpr std::size_t kValues = 1 << 18;
-  OutputFile& File;
-  std::vector<std::uint32_t> Buffer;
-};
-
-} // namespace
-
-bool WriteTck(const std::string& path, const Tractogram& in, std::string& error,
-  const TractWriteOptions&)
-{
-  if (in.positions.components != 3 ||
-    (in.positions.type != TractValueType::Float32 && in.positions.type != TractValueType::Float64))
-  {
-    error = "cannot write " + path + ": the points must be float32 or float64 triplets";
-    return false;
-  }
-  if (!CheckOffsets(in, path, error))
-    return false;
-  const std::size_t values = 3 * in.Vertices();
-  for (std::size_t i = 0; i < values; ++i)
-  {
-    const float v = static_cast<float>(ValueAt(in.positions, i));
-    if (!std::isfinite(v))
-    {
-      error = "cannot write " + path + ": vertex " + std::to_string(i / 3) +
-        " is not finite (in float32), and .tck uses NaN and Inf as separators";
-      return false;
-    }
-  }
-  OutputFile file;
-  if (!file.Open(path, error))
-    return false;
-  file.Write(MrtrixHeaderText(kTracksMagic, in, true));
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  const float inf = std::numeric_limits<float>::infinity();
-  const bool direct = in.positions.type == TractValueType::Float32 && HostIsLittleEndian();
-  FloatSink sink(file);
-  for (std::size_t s = 0; s < in.Streamlines(); ++s)
-  {
-    const std::size_t begin = in.offsets[s], end = in.offsets[s + 1];
-    if (direct)
-    {
-      sink.Flush();
-      file.Write(in.positions.bytes.Data() + 12 * begin, 12 * (end - begin));
-    }
-    else
-    {
-      for (std::size_t i = 3 * begin; i < 3 * end; ++i)
-        sink.Put(static_cast<float>(ValueAt(in.positions, i)));
-    }
-    sink.Put(nan), sink.Put(nan), sink.Put(nan);
-  }
-  sink.Put(inf), sink.Put(inf), sink.Put(inf);
-  sink.Flush();
-  return file.Close(error);
-}
-
-bool WriteTsf(
-  const std::string& path, const Tractogram& in, const TractArray& values, std::string& error)
-{
-  if (values.components != 1 || values.Tuples() != in.Vertices())
-  {
-    error = "cannot write " + path + ": '" + values.name + "' has " +
-      std::to_string(values.components) + " components and " + std::to_string(values.Tuples()) +
-      " tuples, a .tsf holds one value for each of the " + std::to_string(in.Vertices()) +
-      " vertices";
-    return false;
-  }
-  if (!CheckOffsets(in, path, error))
-    return false;
-  for (std::size_t i = 0; i < in.Vertices(); ++i)
-    if (!std::isfinite(static_cast<float>(ValueAt(values, i))))
-    {
-      error = "cannot write " + path + ": value " + std::to_string(i) + " of '" + values.name +
-        "' is not finite (in float32), and .tsf uses NaN and Inf as separators";
-      return false;
-    }
-  OutputFile file;
-  if (!file.Open(path, error))
-    return false;
-  file.Write(MrtrixHeaderText(kScalarsMagic, in, true));
-  FloatSink sink(file);
-  for (std::size_t s = 0; s < in.Streamlines(); ++s)
-  {
-    for (std::size_t i = in.offsets[s]; i < in.offsets[s + 1]; ++i)
-      sink.Put(static_cast<float>(ValueAt(values, i)));
-    sink.Put(std::numeric_limits<float>::quiet_NaN());
-  }
-  // No Inf after the last NaN: MRtrix3's own .tsf files (tcksample) end there.
-  sink.Flush();
-  return file.Close(error);
-}
 } // namespace dti

@@ -12,6 +12,7 @@
 
 #include "DTIMappedFile.h"
 #include "DTITractogramBytes.h"
+#include "DTITrkLayout.h"
 
 #include <Eigen/Dense>
 
@@ -25,32 +26,7 @@ namespace dti
 namespace
 {
 using namespace tractbytes;
-
-constexpr std::size_t kHeaderSize = 1000;
-constexpr int kMaxNames = 10;
-constexpr int kNameBytes = 20;
-
-// Byte offsets of the fields of the header (the TrackVis file-format page; nibabel's
-// header_2_dtype).
-enum Field : std::size_t
-{
-  kIdString = 0,
-  kDim = 6,
-  kVoxelSize = 12,
-  kOrigin = 24,
-  kNScalars = 36,
-  kScalarNames = 38,
-  kNProperties = 238,
-  kPropertyNames = 240,
-  kVoxToRas = 440,
-  kVoxelOrder = 948,
-  kImageOrientation = 956,
-  kNCount = 988,
-  kVersion = 992,
-  kHdrSize = 996
-};
-
-using Matrix4 = Eigen::Matrix4d;
+using namespace trk;
 
 struct TrkHeader
 {
@@ -120,49 +96,6 @@ bool OrderCodes(const std::string& order, std::array<int, 3>& axis, std::array<i
   return true;
 }
 
-// The voxmm -> RAS mm affine of nibabel's get_affine_trackvis_to_rasmm, in double.
-bool TrackvisToRas(const TractReference& ref, Matrix4& affine, std::string& why)
-{
-  Matrix4 v2r;
-  for (int i = 0; i < 16; ++i)
-    v2r(i / 4, i % 4) = ref.voxelToRas[i];
-  std::array<int, 3> affAxis, affSign, hdrAxis, hdrSign;
-  if (!AxisCodes(v2r.topLeftCorner<3, 3>(), affAxis, affSign))
-  {
-    why = "vox_to_ras has no direction for some axis (singular)";
-    return false;
-  }
-  if (!OrderCodes(ref.voxelOrder, hdrAxis, hdrSign))
-  {
-    why = "voxel_order '" + ref.voxelOrder + "' is not three of R/L, A/P, S/I";
-    return false;
-  }
-  Matrix4 scale = Matrix4::Identity(), shift = Matrix4::Identity(), reorient = Matrix4::Zero();
-  for (int i = 0; i < 3; ++i)
-  {
-    if (!(ref.voxelSize[i] > 0) || !std::isfinite(ref.voxelSize[i]))
-    {
-      why = "voxel size " + std::to_string(ref.voxelSize[i]) + " is not a positive number";
-      return false;
-    }
-    scale(i, i) = 1.0 / ref.voxelSize[i];
-    shift(i, 3) = -0.5;
-  }
-  // nibabel's ornt_transform(header, affine) and inv_ornt_aff(ornt, dim): row i (header axis)
-  // takes the affine axis with the same world axis, flipped when the signs differ.
-  for (int i = 0; i < 3; ++i)
-  {
-    int j = 0;
-    while (affAxis[j] != hdrAxis[i])
-      ++j;
-    const int flip = affSign[j] == hdrSign[i] ? 1 : -1;
-    reorient(i, j) = flip;
-    reorient(i, 3) = flip < 0 ? ref.dimensions[i] - 1.0 : 0.0;
-  }
-  reorient(3, 3) = 1;
-  affine = v2r * reorient * shift * scale;
-  return true;
-}
 
 // nibabel's decode_value_from_name over the ten names, then "scalars"/"properties" for the
 // values no name covers.
@@ -206,30 +139,44 @@ bool NamesOf(const unsigned char* names, int count, const char* rest, const std:
   return true;
 }
 
+// The signature and the byte order (the one in which hdr_size reads 1000).
+bool ByteOrder(const unsigned char* h, std::size_t size, const std::string& name,
+  TrkHeader& header, std::string& error)
+{
+  if (size < kHeaderSize)
+    error = name + ": " + std::to_string(size) +
+      " bytes, shorter than the 1000-byte .trk header (truncated file?)";
+  else if (std::memcmp(h, "TRACK", 5) != 0)
+    error = name + ": the file does not start with 'TRACK' (not a TrackVis .trk file)";
+  else if (LoadInt32(h + kHdrSize, false) == 1000 || LoadInt32(h + kHdrSize, true) == 1000)
+    header.swap = LoadInt32(h + kHdrSize, false) != 1000;
+  else
+    error = name + ": hdr_size is " + std::to_string(LoadInt32(h + kHdrSize, false)) +
+      " in either byte order, expected 1000";
+  return error.empty();
+}
+
+// voxel_order upper-cased; empty is LPS (TrackVis's default), with a warning.
+std::string VoxelOrderOf(const unsigned char* h, const std::string& name,
+  const TractReadOptions& options)
+{
+  std::string order(reinterpret_cast<const char*>(h + kVoxelOrder), 4);
+  order.erase(order.find_last_not_of(std::string(" \0", 2)) + 1);
+  for (char& c : order)
+    c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (order.empty())
+  {
+    Warn(options, name + ": voxel_order is empty: LPS assumed (TrackVis's default)");
+    order = "LPS";
+  }
+  return order;
+}
+
 bool ParseTrkHeader(const unsigned char* h, std::size_t size, const std::string& name,
   TrkHeader& header, std::string& error, const TractReadOptions& options)
 {
-  if (size < kHeaderSize)
-  {
-    error = name + ": " + std::to_string(size) +
-      " bytes, shorter than the 1000-byte .trk header (truncated file?)";
+  if (!ByteOrder(h, size, name, header, error))
     return false;
-  }
-  if (std::memcmp(h, "TRACK", 5) != 0)
-  {
-    error = name + ": the file does not start with 'TRACK' (not a TrackVis .trk file)";
-    return false;
-  }
-  if (LoadInt32(h + kHdrSize, false) == 1000)
-    header.swap = false;
-  else if (LoadInt32(h + kHdrSize, true) == 1000)
-    header.swap = true;
-  else
-  {
-    error = name + ": hdr_size is " + std::to_string(LoadInt32(h + kHdrSize, false)) +
-      " in either byte order, expected 1000";
-    return false;
-  }
   const bool swap = header.swap;
   header.version = LoadInt32(h + kVersion, swap);
   if (header.version < 1 || header.version > 3)
@@ -262,15 +209,7 @@ bool ParseTrkHeader(const unsigned char* h, std::size_t size, const std::string&
       std::to_string(header.nCount) + ")";
     return false;
   }
-  header.voxelOrder.assign(reinterpret_cast<const char*>(h + kVoxelOrder), 4);
-  header.voxelOrder.erase(header.voxelOrder.find_last_not_of(std::string(" \0", 2)) + 1);
-  for (char& c : header.voxelOrder)
-    c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  if (header.voxelOrder.empty())
-  {
-    Warn(options, name + ": voxel_order is empty: LPS assumed (TrackVis's default)");
-    header.voxelOrder = "LPS";
-  }
+  header.voxelOrder = VoxelOrderOf(h, name, options);
   return NamesOf(h + kScalarNames, header.nScalars, "scalars", name + ": scalar",
            header.scalars, error) &&
     NamesOf(h + kPropertyNames, header.nProperties, "properties", name + ": property",
@@ -327,11 +266,6 @@ std::vector<TractHeaderEntry> EntriesOf(const unsigned char* h, const TrkHeader&
   return entries;
 }
 
-struct BodyLayout
-{
-  std::size_t scalars = 0, properties = 0; ///< float32 values a point / a streamline
-  std::size_t pointBytes = 0;
-};
 
 // Splits the interleaved scalar and property columns into one TractArray a name.
 bool SplitArrays(const Column<float>& values, std::size_t width,
@@ -358,112 +292,191 @@ bool SplitArrays(const Column<float>& values, std::size_t width,
   return true;
 }
 
-// The streamlines, transformed to RAS mm; false with `error` on truncation, NaN or abort.
-bool ParseTrkBody(const unsigned char* data, std::size_t size, const std::string& name,
-  const TrkHeader& header, const Matrix4& toRas, Tractogram& out, Column<float>& scalars,
-  Column<float>& properties, std::string& error, const TractReadOptions& options)
+// Reads the streamlines, transformed to RAS mm; false with `error` on truncation, NaN or abort.
+struct BodyReader
 {
-  const std::size_t ns = header.nScalars, np = header.nProperties;
-  const std::size_t pointBytes = 4 * (3 + ns);
-  const std::size_t bodyBytes = size - kHeaderSize;
-  // Every streamline takes 4 bytes at least, every point pointBytes: the most the body holds.
-  const std::size_t maxPoints = bodyBytes / pointBytes;
-  const std::size_t maxLines = bodyBytes / (4 + 4 * np);
-  if (header.nCount > 0 && static_cast<std::size_t>(header.nCount) > maxLines)
-  {
-    error = name + ": n_count claims " + std::to_string(header.nCount) +
-      " streamlines, the " + std::to_string(bodyBytes) + " bytes after the header hold " +
-      std::to_string(maxLines) + " at most (truncated file?)";
-    return false;
-  }
-  const std::size_t lines = header.nCount > 0 ? header.nCount : maxLines;
-  if (!FitsLimit(options, double(maxPoints) * (12 + 4 * ns) + 8.0 * lines, name, error))
-    return false;
-  if (!out.positions.bytes.ReserveExactly(12 * maxPoints) ||
-    !scalars.ReserveExactly(ns * maxPoints) || !out.offsets.Push(0) ||
-    (header.nCount > 0 && !out.offsets.ReserveExactly(lines + 1)) ||
-    (header.nCount > 0 && !properties.ReserveExactly(np * lines)))
-  {
-    error = name + ": not enough memory for " + std::to_string(maxPoints) + " points";
-    return false;
-  }
-  float* points = out.positions.As<float>();
+  const unsigned char* data;
+  std::size_t size;
+  const std::string& name;
+  const TrkHeader& header;
+  const Matrix4& toRas;
+  Tractogram& out;
+  Column<float>& scalars;
+  Column<float>& properties;
+  std::string& error;
+  const TractReadOptions& options;
   std::size_t at = kHeaderSize, vertices = 0, line = 0;
-  const bool swap = header.swap;
-  while (at < size && (header.nCount == 0 || line < static_cast<std::size_t>(header.nCount)))
+
+  std::size_t PointBytes() const { return 4 * (3 + std::size_t(this->header.nScalars)); }
+
+  // Counts checked against the bytes that are there, then the columns reserved from them.
+  bool Reserve()
   {
-    if (size - at < 4)
+    const std::size_t ns = this->header.nScalars, np = this->header.nProperties;
+    const std::size_t bodyBytes = this->size - kHeaderSize;
+    // Every streamline takes 4 bytes at least, every point PointBytes(): the most there is.
+    const std::size_t maxPoints = bodyBytes / this->PointBytes();
+    const std::size_t maxLines = bodyBytes / (4 + 4 * np);
+    const long long count = this->header.nCount;
+    if (count > 0 && static_cast<std::size_t>(count) > maxLines)
     {
-      error = name + ": " + std::to_string(size - at) + " stray bytes at byte " +
-        std::to_string(at) + " where streamline " + std::to_string(line) + " should begin";
+      this->error = this->name + ": n_count claims " + std::to_string(count) +
+        " streamlines, the " + std::to_string(bodyBytes) + " bytes after the header hold " +
+        std::to_string(maxLines) + " at most (truncated file?)";
       return false;
     }
-    const std::int32_t n = LoadInt32(data + at, swap);
-    const std::size_t need = n < 0 ? 0 : std::size_t(n) * pointBytes + 4 * np;
-    if (n < 0 || need > size - at - 4)
+    const std::size_t lines = count > 0 ? count : maxLines;
+    if (!FitsLimit(this->options, double(maxPoints) * (12 + 4 * ns) + 8.0 * lines, this->name,
+          this->error))
+      return false;
+    if (this->out.positions.bytes.ReserveExactly(12 * maxPoints) &&
+      this->scalars.ReserveExactly(ns * maxPoints) && this->out.offsets.Push(0) &&
+      (count == 0 ||
+        (this->out.offsets.ReserveExactly(lines + 1) && this->properties.ReserveExactly(np * lines))))
+      return true;
+    this->error = this->name + ": not enough memory for " + std::to_string(maxPoints) + " points";
+    return false;
+  }
+
+  // Point k of the current streamline at `at`: finite voxmm, finite RAS.
+  bool Point(std::int32_t k)
+  {
+    double p[3];
+    for (int c = 0; c < 3; ++c)
     {
-      error = name + ": streamline " + std::to_string(line) + " claims " + std::to_string(n) +
-        " points, " + (n < 0 ? std::string("a negative count") : "past the end of the file") +
-        " (byte " + std::to_string(at) + " of " + std::to_string(size) + ")";
+      const std::uint32_t bits = Load32(this->data + this->at + 4 * c, this->header.swap);
+      if (NonFiniteBits(bits))
+        return this->Fail(k, " has a NaN or Inf coordinate (byte " + std::to_string(this->at) +
+            "), expected finite voxmm coordinates");
+      p[c] = BitsToFloat(bits);
+    }
+    float* q = this->out.positions.As<float>() + 3 * this->vertices++;
+    const Matrix4& m = this->toRas;
+    for (int r = 0; r < 3; ++r)
+    {
+      q[r] = static_cast<float>(m(r, 0) * p[0] + m(r, 1) * p[1] + m(r, 2) * p[2] + m(r, 3));
+      if (!std::isfinite(q[r]))
+        return this->Fail(k, " leaves the float range in RAS (voxel size and vox_to_ras scale "
+                             "it past 3.4e38)");
+    }
+    for (int s = 0; s < this->header.nScalars; ++s)
+      this->scalars.Push(LoadFloat(this->data + this->at + 12 + 4 * s, this->header.swap));
+    return true;
+  }
+
+  bool Fail(std::int32_t k, const std::string& what)
+  {
+    this->error = this->name + ": streamline " + std::to_string(this->line) + ", point " +
+      std::to_string(k) + what;
+    return false;
+  }
+
+  // One streamline record: its count, points with scalars, properties.
+  bool Record()
+  {
+    const std::size_t left = this->size - this->at;
+    if (left < 4)
+    {
+      this->error = this->name + ": " + std::to_string(left) + " stray bytes at byte " +
+        std::to_string(this->at) + " where streamline " + std::to_string(this->line) +
+        " should begin";
       return false;
     }
-    at += 4;
-    for (std::int32_t k = 0; k < n; ++k, at += pointBytes)
+    const std::int32_t n = LoadInt32(this->data + this->at, this->header.swap);
+    const std::size_t np = this->header.nProperties;
+    if (n < 0 || std::size_t(n) * this->PointBytes() + 4 * np > left - 4)
     {
-      double p[3];
-      for (int c = 0; c < 3; ++c)
-      {
-        const std::uint32_t bits = Load32(data + at + 4 * c, swap);
-        if (NonFiniteBits(bits))
-        {
-          error = name + ": streamline " + std::to_string(line) + ", point " +
-            std::to_string(k) + " has a NaN or Inf coordinate (byte " + std::to_string(at) +
-            "), expected finite voxmm coordinates";
-          return false;
-        }
-        p[c] = BitsToFloat(bits);
-      }
-      float* q = points + 3 * vertices++;
-      for (int r = 0; r < 3; ++r)
-      {
-        q[r] = static_cast<float>(
-          toRas(r, 0) * p[0] + toRas(r, 1) * p[1] + toRas(r, 2) * p[2] + toRas(r, 3));
-        if (!std::isfinite(q[r]))
-        {
-          error = name + ": streamline " + std::to_string(line) + ", point " +
-            std::to_string(k) + " leaves the float range in RAS (voxel size and vox_to_ras " +
-            "scale it past 3.4e38)";
-          return false;
-        }
-      }
-      for (std::size_t s = 0; s < ns; ++s)
-        scalars.Push(LoadFloat(data + at + 12 + 4 * s, swap));
+      this->error = this->name + ": streamline " + std::to_string(this->line) + " claims " +
+        std::to_string(n) + " points, " +
+        (n < 0 ? std::string("a negative count") : "past the end of the file") + " (byte " +
+        std::to_string(this->at) + " of " + std::to_string(this->size) + ")";
+      return false;
     }
-    for (std::size_t s = 0; s < np; ++s, at += 4)
-      if (!properties.Push(LoadFloat(data + at, swap)))
+    this->at += 4;
+    for (std::int32_t k = 0; k < n; ++k, this->at += this->PointBytes())
+      if (!this->Point(k))
+        return false;
+    for (std::size_t s = 0; s < np; ++s, this->at += 4)
+      if (!this->properties.Push(LoadFloat(this->data + this->at, this->header.swap)))
+        return this->NoMemory();
+    return this->out.offsets.Push(this->vertices) || this->NoMemory();
+  }
+
+  bool NoMemory()
+  {
+    this->error = this->name + ": not enough memory for the streamline offsets and properties";
+    return false;
+  }
+
+  bool Run()
+  {
+    if (!this->Reserve())
+      return false;
+    const std::size_t count = static_cast<std::size_t>(this->header.nCount);
+    while (this->at < this->size && (count == 0 || this->line < count))
+    {
+      if (!this->Record())
+        return false;
+      if (++this->line % 65536 == 0 &&
+        !Continue(this->options, double(this->at) / double(this->size)))
       {
-        error = name + ": not enough memory for the properties";
+        this->error = "aborted";
         return false;
       }
-    if (!out.offsets.Push(vertices))
-    {
-      error = name + ": not enough memory for the streamline offsets";
-      return false;
     }
-    if (++line % 65536 == 0 && !Continue(options, double(at) / double(size)))
-    {
-      error = "aborted";
-      return false;
-    }
+    if (this->at < this->size)
+      Warn(this->options, this->name + ": " + std::to_string(this->size - this->at) +
+          " bytes after the n_count = " + std::to_string(count) + " streamlines are ignored");
+    this->out.positions.bytes.Resize(12 * this->vertices);
+    this->scalars.Resize(this->header.nScalars * this->vertices);
+    return true;
   }
-  if (at < size)
-    Warn(options, name + ": " + std::to_string(size - at) + " bytes after the n_count = " +
-        std::to_string(header.nCount) + " streamlines are ignored");
-  out.positions.bytes.Resize(12 * vertices);
-  scalars.Resize(ns * vertices);
+};
+} // namespace
+
+// The voxmm -> RAS mm affine of nibabel's get_affine_trackvis_to_rasmm, in double.
+bool trk::TrackvisToRas(const TractReference& ref, Matrix4& affine, std::string& why)
+{
+  Matrix4 v2r;
+  for (int i = 0; i < 16; ++i)
+    v2r(i / 4, i % 4) = ref.voxelToRas[i];
+  std::array<int, 3> affAxis, affSign, hdrAxis, hdrSign;
+  if (!AxisCodes(v2r.topLeftCorner<3, 3>(), affAxis, affSign))
+  {
+    why = "vox_to_ras has no direction for some axis (singular)";
+    return false;
+  }
+  if (!OrderCodes(ref.voxelOrder, hdrAxis, hdrSign))
+  {
+    why = "voxel_order '" + ref.voxelOrder + "' is not three of R/L, A/P, S/I";
+    return false;
+  }
+  Matrix4 scale = Matrix4::Identity(), shift = Matrix4::Identity(), reorient = Matrix4::Zero();
+  for (int i = 0; i < 3; ++i)
+  {
+    if (!(ref.voxelSize[i] > 0) || !std::isfinite(ref.voxelSize[i]))
+    {
+      why = "voxel size " + std::to_string(ref.voxelSize[i]) + " is not a positive number";
+      return false;
+    }
+    scale(i, i) = 1.0 / ref.voxelSize[i];
+    shift(i, 3) = -0.5;
+  }
+  // nibabel's ornt_transform(header, affine) and inv_ornt_aff(ornt, dim): row i (header axis)
+  // takes the affine axis with the same world axis, flipped when the signs differ.
+  for (int i = 0; i < 3; ++i)
+  {
+    int j = 0;
+    while (affAxis[j] != hdrAxis[i])
+      ++j;
+    const int flip = affSign[j] == hdrSign[i] ? 1 : -1;
+    reorient(i, j) = flip;
+    reorient(i, 3) = flip < 0 ? ref.dimensions[i] - 1.0 : 0.0;
+  }
+  reorient(3, 3) = 1;
+  affine = v2r * reorient * shift * scale;
   return true;
 }
-} // namespace
 
 bool ParseTrk(const unsigned char* data, std::size_t size, const std::string& name,
   Tractogram& out, std::string& error, const TractReadOptions& options)
@@ -475,7 +488,7 @@ bool ParseTrk(const unsigned char* data, std::size_t size, const std::string& na
   ReferenceOf(header, name, out.reference, options);
   Matrix4 toRas;
   std::string why;
-  if (!TrackvisToRas(out.reference, toRas, why))
+  if (!trk::TrackvisToRas(out.reference, toRas, why))
   {
     error = name + ": " + why;
     return false;
@@ -483,7 +496,8 @@ bool ParseTrk(const unsigned char* data, std::size_t size, const std::string& na
   out.positions.name = "Points";
   out.positions.components = 3;
   Column<float> scalars, properties;
-  if (!ParseTrkBody(data, size, name, header, toRas, out, scalars, properties, error, options))
+  BodyReader body{ data, size, name, header, toRas, out, scalars, properties, error, options };
+  if (!body.Run())
   {
     out = Tractogram();
     return false;
@@ -509,187 +523,4 @@ bool ReadTrk(const std::string& path, Tractogram& out, std::string& error,
   return ParseTrk(file.Data(), file.Size(), path, out, error, options);
 }
 
-namespace
-{
-// Writes `name` (nibabel's encode_value_in_name: "name\0width" when width > 1) into 20 bytes.
-bool PutName(unsigned char* at, const std::string& name, int width, const std::string& path,
-  std::string& error)
-{
-  std::string field = name;
-  if (width > 1)
-    field += std::string(1, '\0') + std::to_string(width);
-  if (field.size() > kNameBytes || name.find('\0') != std::string::npos)
-  {
-    error = "cannot write " + path + ": the array name '" + name +
-      "' does not fit the 20 bytes of a .trk name" + (width > 1 ? " (with its width)" : "");
-    return false;
-  }
-  std::memcpy(at, field.data(), field.size());
-  return true;
-}
-
-bool PutNames(unsigned char* h, std::size_t countAt, std::size_t namesAt,
-  const std::vector<TractArray>& arrays, std::size_t tuples, const std::string& path,
-  std::string& error)
-{
-  if (arrays.size() > kMaxNames)
-  {
-    error = "cannot write " + path + ": " + std::to_string(arrays.size()) +
-      " arrays, a .trk names 10 scalars and 10 properties at most";
-    return false;
-  }
-  int total = 0;
-  for (std::size_t k = 0; k < arrays.size(); ++k)
-  {
-    const TractArray& a = arrays[k];
-    if (a.components < 1 || a.Tuples() != tuples)
-    {
-      error = "cannot write " + path + ": '" + a.name + "' has " + std::to_string(a.Tuples()) +
-        " tuples, expected " + std::to_string(tuples);
-      return false;
-    }
-    if (!PutName(h + namesAt + kNameBytes * k, a.name, a.components, path, error))
-      return false;
-    total += a.components;
-  }
-  if (total > std::numeric_limits<std::int16_t>::max())
-  {
-    error = "cannot write " + path + ": too many components";
-    return false;
-  }
-  const std::int16_t count = static_cast<std::int16_t>(total);
-  std::memcpy(h + countAt, &count, 2);
-  return true;
-}
-
-// The 1000-byte header, little-endian (only on little-endian hosts: checked by the caller).
-bool HeaderBytes(const Tractogram& in, const std::string& path, unsigned char* h,
-  std::string& error)
-{
-  std::memset(h, 0, kHeaderSize);
-  std::memcpy(h, "TRACK", 5);
-  const TractReference& ref = in.reference;
-  for (int i = 0; i < 3; ++i)
-  {
-    if (ref.dimensions[i] < 0 || ref.dimensions[i] > std::numeric_limits<std::int16_t>::max())
-    {
-      error = "cannot write " + path + ": dimension " + std::to_string(ref.dimensions[i]) +
-        " does not fit the int16 of a .trk header";
-      return false;
-    }
-    const std::int16_t d = static_cast<std::int16_t>(ref.dimensions[i]);
-    std::memcpy(h + kDim + 2 * i, &d, 2);
-    const float vs = static_cast<float>(ref.voxelSize[i]);
-    std::memcpy(h + kVoxelSize + 4 * i, &vs, 4);
-  }
-  for (int i = 0; i < 16; ++i)
-  {
-    const float v = static_cast<float>(ref.voxelToRas[i]);
-    std::memcpy(h + kVoxToRas + 4 * i, &v, 4);
-  }
-  std::memcpy(h + kVoxelOrder, ref.voxelOrder.data(), std::min<std::size_t>(3, ref.voxelOrder.size()));
-  if (!PutNames(h, kNScalars, kScalarNames, in.pointData, in.Vertices(), path, error) ||
-    !PutNames(h, kNProperties, kPropertyNames, in.cellData, in.Streamlines(), path, error))
-    return false;
-  if (in.Streamlines() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-  {
-    error = "cannot write " + path + ": more streamlines than the int32 n_count holds";
-    return false;
-  }
-  const std::int32_t count = static_cast<std::int32_t>(in.Streamlines()), version = 2,
-                     size = 1000;
-  std::memcpy(h + kNCount, &count, 4);
-  std::memcpy(h + kVersion, &version, 4);
-  std::memcpy(h + kHdrSize, &size, 4);
-  return true;
-}
-} // namespace
-
-bool WriteTrk(const std::string& path, const Tractogram& in, std::string& error,
-  const TractWriteOptions&)
-{
-  if (!HostIsLittleEndian())
-  {
-    error = "cannot write " + path + ": .trk writing is implemented for little-endian hosts";
-    return false;
-  }
-  if (!in.reference.valid)
-  {
-    error = "cannot write " + path + ": no reference geometry (dimensions, voxel size, "
-                                     "vox_to_ras) for the .trk header";
-    return false;
-  }
-  if (in.positions.components != 3 || !CheckOffsets(in, path, error))
-  {
-    if (error.empty())
-      error = "cannot write " + path + ": the points are not triplets";
-    return false;
-  }
-  for (const auto* arrays : { &in.pointData, &in.cellData })
-    for (const TractArray& a : *arrays)
-      if (a.type != TractValueType::Float32)
-      {
-        error = "cannot write " + path + ": '" + a.name +
-          "' is not float32, the only value type of .trk scalars and properties";
-        return false;
-      }
-  Matrix4 toRas;
-  std::string why;
-  unsigned char header[kHeaderSize];
-  if (!TrackvisToRas(in.reference, toRas, why) || !HeaderBytes(in, path, header, error))
-  {
-    if (error.empty())
-      error = "cannot write " + path + ": the reference geometry is unusable: " + why;
-    return false;
-  }
-  const Eigen::Matrix3d linear = toRas.topLeftCorner<3, 3>();
-  if (!(std::abs(linear.determinant()) > 0))
-  {
-    error = "cannot write " + path + ": the reference's vox_to_ras is singular";
-    return false;
-  }
-  const Matrix4 toTrackvis = toRas.inverse();
-  OutputFile file;
-  if (!file.Open(path, error))
-    return false;
-  file.Write(header, kHeaderSize);
-  std::vector<float> record;
-  for (std::size_t s = 0; s < in.Streamlines(); ++s)
-  {
-    record.clear();
-    const std::size_t begin = in.offsets[s], end = in.offsets[s + 1];
-    if (end - begin > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-    {
-      error = "cannot write " + path + ": streamline " + std::to_string(s) + " is too long";
-      return false;
-    }
-    const std::int32_t n = static_cast<std::int32_t>(end - begin);
-    file.Write(&n, 4);
-    for (std::size_t v = begin; v < end; ++v)
-    {
-      const double p[3] = { ValueAt(in.positions, 3 * v), ValueAt(in.positions, 3 * v + 1),
-        ValueAt(in.positions, 3 * v + 2) };
-      for (int r = 0; r < 3; ++r)
-      {
-        const float q = static_cast<float>(toTrackvis(r, 0) * p[0] + toTrackvis(r, 1) * p[1] +
-          toTrackvis(r, 2) * p[2] + toTrackvis(r, 3));
-        if (!std::isfinite(q))
-        {
-          error = "cannot write " + path + ": point " + std::to_string(v - begin) +
-            " of streamline " + std::to_string(s) + " is not finite in the .trk's voxmm float32";
-          return false;
-        }
-        record.push_back(q);
-      }
-      for (const TractArray& a : in.pointData)
-        for (int c = 0; c < a.components; ++c)
-          record.push_back(a.As<float>()[v * a.components + c]);
-    }
-    for (const TractArray& a : in.cellData)
-      for (int c = 0; c < a.components; ++c)
-        record.push_back(a.As<float>()[s * a.components + c]);
-    file.Write(record.data(), 4 * record.size());
-  }
-  return file.Close(error);
-}
 } // namespace dti

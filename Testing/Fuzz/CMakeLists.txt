@@ -61,7 +61,8 @@ file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/corpus-trx")
 #   build-fuzz/FuzzTck -max_total_time=600 -rss_limit_mb=2048 build-fuzz/corpus-tck \
 #     Testing/Fuzz/corpus/tck
 foreach (format IN ITEMS Tck Trk)
-  add_executable(Fuzz${format} Fuzz${format}.cxx "${core}/DTITck.cxx" "${core}/DTITrk.cxx"
+  add_executable(Fuzz${format} Fuzz${format}.cxx
+    "${core}/DTITck.cxx" "${core}/DTITckWrite.cxx" "${core}/DTITrk.cxx" "${core}/DTITrkWrite.cxx"
     "${core}/DTITractogram.cxx" "${core}/DTIMemory.cxx" "${core}/DTIMappedFile.cxx")
   target_include_directories(Fuzz${format} PRIVATE "${core}")
   target_compile_options(Fuzz${format} PRIVATE -fsanitize=fuzzer,address -fno-omit-frame-pointer)
