@@ -14,10 +14,8 @@ import dtitest
 from dtitest import check
 
 simple = dtitest.load_plugin()
-MRTRIX_DATA = "/work/shared/data/mrtrix-invivo"
-if not os.path.isdir(MRTRIX_DATA):  # a checkout elsewhere: the data beside the repository
-    MRTRIX_DATA = os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "data",
-                               "mrtrix-invivo")
+# MRtrix3's in-vivo multi-shell crop (oblique transform), kept in the repository.
+MRTRIX_DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Data", "mrtrix")
 
 
 def temp_dir(name):
