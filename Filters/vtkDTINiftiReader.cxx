@@ -288,6 +288,7 @@ bool vtkDTINiftiReader::ReadFiles(const Plan& plan, nii::Image& file,
   }
   const double budget = static_cast<double>(dtivtk::MemoryBudget());
   const bool eigen = plan.choice.layout == nii::Layout::EigenSet;
+  file.SetProgress([this](double share) { this->UpdateProgress(0.2 * share); });
   if (eigen ? !OpenEigenSet(plan, budget, v, l, error) : !file.ReadValues(name, budget, error))
   {
     vtkErrorMacro("Cannot read " << (eigen ? "the dtifit set of '" : "the NIfTI file '") << name

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -119,6 +120,10 @@ public:
   /// exactly vox_offset + the values (a longer one is an error: the header is wrong).
   bool ReadValues(const std::string& path, double maxBytes, std::string& error);
 
+  /// Called by ReadValues of a .nii.gz with the share of the values inflated so far (0 to 1),
+  /// every 8 MiB: inflating is the slow part of reading a large .nii.gz.
+  void SetProgress(std::function<void(double)> progress) { this->Progress = std::move(progress); }
+
   const Header& GetHeader() const { return this->Info; }
   bool IsCompressed() const { return this->Compressed; }
   std::uint64_t Voxels() const { return this->VoxelCount; }
@@ -163,6 +168,7 @@ private:
   void Release();
   bool MapValues(const std::string& path, std::string& error);
   bool InflateValues(const std::string& path, double maxBytes, std::string& error);
+  std::function<void(double)> Progress;
   Header Info;
   bool Compressed = false;
   bool Scaled = false;

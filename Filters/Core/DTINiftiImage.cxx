@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <memory>
 
 namespace dti
@@ -166,7 +167,7 @@ namespace
 // stream holds costs at most twice what it holds. Returns the block (null when memory ran out
 // or nothing came); `skipped` and `have` count the bytes passed and read, `error` a zlib error.
 unsigned char* Inflate(gzFile gz, std::uint64_t offset, std::uint64_t total, std::uint64_t& skipped,
-  std::uint64_t& have, std::string& error)
+  std::uint64_t& have, std::string& error, const std::function<void(double)>& progress)
 {
   unsigned char skip[4096];
   skipped = have = 0;
@@ -196,10 +197,13 @@ unsigned char* Inflate(gzFile gz, std::uint64_t offset, std::uint64_t total, std
       block = static_cast<unsigned char*>(moved);
       capacity = grown;
     }
-    const std::uint64_t n = GzRead(gz, block + have, capacity - have, error);
+    const std::uint64_t piece = std::min<std::uint64_t>(capacity - have, 1 << 23);
+    const std::uint64_t n = GzRead(gz, block + have, piece, error);
     if (n == 0)
       break;
     have += n;
+    if (progress)
+      progress(static_cast<double>(have) / static_cast<double>(total));
   }
   return block;
 }
@@ -242,7 +246,7 @@ bool Image::InflateValues(const std::string& path, double maxBytes, std::string&
   }
   gzbuffer(gz.get(), 1 << 17);
   std::uint64_t skipped = 0, have = 0;
-  unsigned char* block = Inflate(gz.get(), offset, total, skipped, have, error);
+  unsigned char* block = Inflate(gz.get(), offset, total, skipped, have, error, this->Progress);
   unsigned char extra = 0;
   const bool longer = error.empty() && have == total && GzRead(gz.get(), &extra, 1, error) > 0;
   if (!error.empty() || skipped + have != offset + total || longer)

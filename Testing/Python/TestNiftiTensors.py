@@ -316,6 +316,43 @@ for name, expected in (("fa.nii", mrtrix_fa[..., None]), ("dwi.nii.gz", np.asarr
     check_close("%s: values = nibabel's" % name, values, expected, 0)
     check_close("%s: the tensors' geometry" % name, nt.index_to_world(image), affine, 2e-5)
 
+# Progress (inflating a .nii.gz is reported in 8 MiB steps up to 0.2, the conversion after it
+# in blocks of 200000 voxels) and abort (an empty output, then the full one again), on the VTK
+# algorithm itself; the large file: 100 x 100 x 60 x 6 float32 (14.4 MB inflated).
+large = np.zeros((100, 100, 60, 6), dtype=np.float32)
+large[..., 0] = large[..., 3] = large[..., 5] = 1e-3
+nt.save(large, affine, path("large.nii.gz"))
+for name in ("large.nii.gz", "fsl_tensor.nii.gz"):
+    reader = simple.DTINiftiReader(FileName=path(name))
+    reader.UpdatePipeline()
+    algorithm = reader.GetClientSideObject()
+    points = algorithm.GetOutputDataObject(0).GetNumberOfPoints()
+    values = []
+    tag = algorithm.AddObserver("ProgressEvent", lambda o, e: values.append(o.GetProgress()))
+    algorithm.Modified()
+    algorithm.Update()
+    algorithm.RemoveObserver(tag)
+    inner = [v for v in values if 0.0 < v < 1.0]
+    steps = len(set(inner)) >= 4 and min(inner) < 0.2 if name == "large.nii.gz" else inner
+    check(inner == sorted(inner) and steps and values[-1] == 1.0,
+          "%s: progress through increasing values (%s)"
+          % (name, ", ".join("%.3f" % v for v in inner[:6])))
+
+    def abort(o, e):
+        if 0.0 < o.GetProgress() < 1.0:
+            o.SetAbortExecute(1)
+    tag = algorithm.AddObserver("ProgressEvent", abort)
+    algorithm.Modified()
+    algorithm.Update()
+    algorithm.RemoveObserver(tag)
+    aborted = algorithm.GetOutputDataObject(0).GetNumberOfPoints()
+    algorithm.SetAbortExecute(0)
+    algorithm.Modified()
+    algorithm.Update()
+    check(aborted == 0 and algorithm.GetOutputDataObject(0).GetNumberOfPoints() == points,
+          "%s: aborted: an empty output; the next run: all %d points" % (name, points))
+    simple.Delete(reader)
+
 opened = simple.OpenDataFile(path("fsl_tensor.nii.gz"))
 check(opened.GetXMLName() == "DTINiftiReader",
       "OpenDataFile picks DTINiftiReader for .nii.gz (before ParaView's NIfTIReader)")
