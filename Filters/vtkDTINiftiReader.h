@@ -22,10 +22,14 @@
  * - anything else: active scalars "ImageScalars", every volume (dim[4..7]) a component, in the
  *   file's type (float, or double for 32/64-bit types, when scl_slope/scl_inter scale it).
  *
- * When Auto has to assume a layout (4-D, 6 volumes, no intent code), one warning and the
- * information property LayoutInformation (shown in the panel) say which and how to change it.
- * Field data record the layout, frame, the voxel-to-world matrix and its source (sform, qform,
- * pixdim) and the rotation applied to the values.
+ * When Auto has to assume a layout (4-D, 6 volumes, no intent code), the guess is checked
+ * against the values (the order whose diagonal entries are positive, CheckGuessAgainstValues)
+ * and one warning and the information property LayoutInformation (shown in the panel) say
+ * which layout was used and how to change it. Field data record the layout, frame, the reason,
+ * the voxel-to-world matrix and its source (sform, qform, pixdim) and the rotation applied to
+ * the values. Progress: inflating a .nii.gz up to 0.2, the conversion after it; abort between
+ * blocks. The representation is ParaView's default for an image (Outline), as for
+ * vtkDTINrrdReader. See docs/nifti-tensors.md.
  *
  * Bad input (a file that is missing, not NIfTI-1, truncated, with a singular or NaN matrix, a
  * dim that overflows, a wrong vox_offset, an unsupported datatype, a forced layout that does not
