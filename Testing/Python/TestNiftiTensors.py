@@ -178,6 +178,32 @@ image, log = nt.read(path("dtifit3_V1.nii.gz"))
 check(image.GetNumberOfPoints() == 0 and "dtifit3_V2.nii[.gz] (or _V3)" in log and
       "dtifit3_L2" in log, "a _V1 with only _L1 beside it: an error naming the missing files")
 
+# Other byte orders and datatypes of the same FSL file, against nibabel's own reading of them
+# (its scaled values, rotated by the test's own rule): big-endian float32, int16 with scl_slope.
+upper_fsl = nt.upper(d_fsl).astype(np.float32)
+big = nib.Nifti1Image(upper_fsl, affine, nib.Nifti1Header().as_byteswapped(">"))
+big.header.set_qform(affine, code=1)
+big.header.set_sform(affine, code=1)
+nib.save(big, path("fsl-bigendian.nii"))
+scaled = nib.Nifti1Image(upper_fsl, affine)
+scaled.set_data_dtype(np.int16)  # nibabel picks scl_slope / scl_inter for the range
+scaled.header.set_qform(affine, code=1)
+scaled.header.set_sform(affine, code=1)
+nib.save(scaled, path("fsl-int16.nii.gz"))
+for name in ("fsl-bigendian.nii", "fsl-int16.nii.gz"):
+    loaded = nib.load(path(name))
+    six = loaded.get_fdata()
+    mine = np.zeros(six.shape[:3] + (3, 3))
+    for c, (i, j) in enumerate([(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]):
+        mine[..., i, j] = mine[..., j, i] = six[..., c]
+    expected = nt.to_world(mine, affine)
+    image, log = nt.read(path(name))
+    error = relative(nt.tensors_ijk(image), expected).max()
+    slope = loaded.dataobj.slope
+    check("ERR" not in log and error < 1e-6 and (slope != 1) == (name == "fsl-int16.nii.gz"),
+          "%s (%s, scl_slope %.3g): world tensors = nibabel's values rotated (max relative %.2g)"
+          % (name, loaded.get_data_dtype(), slope, error))
+
 # Zeros outside the brain (DIPY and dtifit write them where their mask is 0): Mask 0 there.
 masked_fit, _ = nt.dipy_fit(path("dwi.nii.gz"), path("bvals"), path("bvecs"), mask=mask)
 nt.save(nt.upper(masked_fit.quadratic_form), affine, path("fsl-masked.nii.gz"))
