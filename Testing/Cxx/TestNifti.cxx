@@ -466,3 +466,27 @@ TEST(Nifti, GuessCheckedAgainstValues)
   EXPECT_EQ(forced.layout, nii::Layout::UpperTriangle);
   std::remove(path.c_str());
 }
+
+TEST(Nifti, ExtensionsBeforeTheValues)
+{
+  // vox_offset 400: an extension flag and 48 bytes of extension between header and values, in
+  // a .nii and a .nii.gz; the values are read from the offset.
+  HeaderBytes h = Basic(false, { 2, 1, 1 });
+  h.Put<float>(108, 400.0f);
+  h.bytes[348] = 1; // extension flag
+  h.bytes.resize(400, 0xEE);
+  const std::string path = TempPath("extension.nii");
+  WriteFile(path, FileBytes(h, { 3.5f, -7.25f }));
+  for (bool gz : { false, true })
+  {
+    if (gz)
+      ASSERT_EQ(std::system(("gzip -f '" + path + "'").c_str()), 0);
+    const std::string name = gz ? path + ".gz" : path;
+    nii::Image image;
+    std::string error;
+    ASSERT_TRUE(image.ReadValues(name, 1e9, error)) << error;
+    EXPECT_EQ(image.Value(0, 0), 3.5);
+    EXPECT_EQ(image.Value(1, 0), -7.25);
+    std::remove(name.c_str());
+  }
+}
