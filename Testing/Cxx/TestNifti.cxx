@@ -487,6 +487,6 @@ TEST(Nifti, ExtensionsBeforeTheValues)
     ASSERT_TRUE(image.ReadValues(name, 1e9, error)) << error;
     EXPECT_EQ(image.Value(0, 0), 3.5);
     EXPECT_EQ(image.Value(1, 0), -7.25);
-    std::remove(name.c_str());
   }
+  std::remove((path + ".gz").c_str());
 }
