@@ -134,4 +134,16 @@ image, log = nt.read(path("bomb3.nii.gz"))
 grown = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024.0
 check(image.GetNumberOfPoints() == 0 and ("truncated" in log or "memory" in log) and grown < 64,
       "a .nii.gz claiming 4 GB of scalars: an error, peak RSS grew %.1f MB" % grown)
+# The memory budget (vtkDTIMemoryBudget.h, DTIFIBERS_MEMORY_LIMIT_MB): a 64 x 64 x 64 tensor
+# .nii.gz needs 16 MiB (10.5 MB of output, 6.3 MB inflated); under a 4 MB limit it is refused
+# saying why; without the limit it reads.
+big = good_tensors("budget.nii.gz", shape=(64, 64, 64))
+os.environ["DTIFIBERS_MEMORY_LIMIT_MB"] = "4"
+try:
+    expect_error("over the memory budget", big, ["memory", "budget.nii.gz"])
+finally:
+    del os.environ["DTIFIBERS_MEMORY_LIMIT_MB"]
+image, log = nt.read(big)
+check(image.GetNumberOfPoints() == 64 ** 3 and "ERR" not in log,
+      "the same file without the limit: read")
 dtitest.finish()
