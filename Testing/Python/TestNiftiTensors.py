@@ -204,6 +204,34 @@ for name in ("fsl-bigendian.nii", "fsl-int16.nii.gz"):
           "%s (%s, scl_slope %.3g): world tensors = nibabel's values rotated (max relative %.2g)"
           % (name, loaded.get_data_dtype(), slope, error))
 
+# Permuted and mirrored voxel axes (mrconvert -stride 3,-1,2: a sagittal-like storage, det < 0):
+# FSL's bvecs follow the stored axes, so the fit is in another frame; MRtrix3's tensors stay in
+# world. Voxels are matched through the two affines (index -> world -> the reference's index).
+nt.mrtrix("mrconvert", nt.MSMT_DWI, path("dwi-perm.nii.gz"), "-stride", "3,-1,2",
+          "-export_grad_fsl", path("bvecs-perm"), path("bvals-perm"))
+nt.mrtrix("mrconvert", path("dt.mif"), "-stride", "3,-1,2", path("mrtrix-perm.nii"))
+perm_fit, perm_affine = nt.dipy_fit(path("dwi-perm.nii.gz"), path("bvals-perm"),
+                                    path("bvecs-perm"))
+nt.save(nt.upper(perm_fit.quadratic_form), perm_affine, path("fsl-perm.nii.gz"))
+check(np.linalg.det(perm_affine[:3, :3]) < 0 and not np.allclose(
+      np.abs(perm_affine[:3, :3]).argmax(axis=0), np.abs(affine[:3, :3]).argmax(axis=0)),
+      "the permuted copy: other voxel axes, det < 0")
+for name in ("fsl-perm.nii.gz", "mrtrix-perm.nii"):
+    image, log = nt.read(path(name))
+    tensors = nt.tensors_ijk(image)
+    check_close("%s: origin, spacing, direction = the file's affine" % name,
+                nt.index_to_world(image), perm_affine, 2e-5)
+    ijk = np.argwhere(np.ones(tensors.shape[:3], dtype=bool))
+    world = ijk @ perm_affine[:3, :3].T + perm_affine[:3, 3]
+    back = np.rint((world - affine[:3, 3]) @ np.linalg.inv(affine[:3, :3]).T).astype(int)
+    keep = good[back[:, 0], back[:, 1], back[:, 2]]
+    a = tensors[ijk[keep, 0], ijk[keep, 1], ijk[keep, 2]]
+    b = reference[back[keep, 0], back[keep, 1], back[keep, 2]]
+    error = (np.abs(a - b).max(axis=(-1, -2)) / np.abs(b).max(axis=(-1, -2))).max()
+    check(keep.sum() == good.sum() and error < TOLERANCE,
+          "%s: world tensors = MRtrix3's at the same world points (%d voxels, max relative %.2g)"
+          % (name, keep.sum(), error))
+
 # Zeros outside the brain (DIPY and dtifit write them where their mask is 0): Mask 0 there.
 masked_fit, _ = nt.dipy_fit(path("dwi.nii.gz"), path("bvals"), path("bvecs"), mask=mask)
 nt.save(nt.upper(masked_fit.quadratic_form), affine, path("fsl-masked.nii.gz"))
