@@ -337,6 +337,23 @@ for name, other in fibers.items():
           "%.2g mm apart), largest length difference %d points"
           % (name, len(common), len(base), len(same_shape), worst, max(lengths)))
 
+# Resample With Dataset (the path for curls on loaded fibers) honours the oblique grid:
+# ParaView's probe on the reader's output gives the tracker's own interpolated tensors.
+reader = simple.DTINiftiReader(FileName=path("fsl_tensor.nii.gz"))
+tracked = simple.DTIFiberTracking(Input=reader, SeedingMode="Slice", SeedSliceAxis=2,
+                                  SeedSliceIndex=5, ComputeTensors=1, OutputPrecision=1)
+resampled = simple.ResampleWithDataset(SourceDataArrays=reader, DestinationMesh=tracked)
+own = dtitest.tensors33(vtk_to_numpy(dtitest.fetch(tracked).GetPointData().GetArray("Tensors")))
+probe = dtitest.fetch(resampled)
+probed = vtk_to_numpy(probe.GetPointData().GetArray("Tensors")).astype(float).reshape(-1, 3, 3)
+valid = vtk_to_numpy(probe.GetPointData().GetArray("vtkValidPointMask")) == 1
+check(len(own) > 100 and valid.all(), "Resample With Dataset: all %d fiber points inside the "
+      "oblique grid" % len(own))
+check_close("Resample With Dataset = the tracker's tensors (relative to max |D|)",
+            probed / np.abs(probed).max(), own / np.abs(probed).max(), 1e-6)
+for proxy in (resampled, tracked, reader):
+    simple.Delete(proxy)
+
 # --- geometry against DTI Nrrd Reader: the MRtrix3 tensors as a NRRD with the same affine -----
 mrconv = "mrconvert cannot write .nrrd in 3.0.3: the NRRD is written here from nibabel's numbers"
 print("    " + mrconv)
