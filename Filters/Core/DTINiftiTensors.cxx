@@ -91,6 +91,15 @@ Layout AutoLayout(const Header& h, const std::string& path, std::uint64_t perVox
              "writes 5-D intent-1005 files, MRtrix3's say 'MRtrix' in their description)";
     return Layout::UpperTriangle;
   }
+  if (h.intentCode == kIntentSymMatrix || h.intentCode == kIntentGenMatrix)
+  {
+    // A matrix intent on a file that cannot hold one voxel's matrix: said, not silently dropped.
+    assumed = true;
+    reason = "intent code " + std::to_string(h.intentCode) + " (a matrix) but " +
+      std::to_string(perVoxel) + " value(s) a voxel, expected " +
+      (h.intentCode == kIntentSymMatrix ? "6" : "9") + ": read as image scalars";
+    return Layout::NotTensor;
+  }
   reason =
     std::to_string(perVoxel) + " value(s) a voxel and no tensor intent: read as image scalars";
   return Layout::NotTensor;

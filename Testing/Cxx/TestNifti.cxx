@@ -302,6 +302,13 @@ TEST(Nifti, LayoutRules)
   EXPECT_TRUE(choice.assumed);
   ASSERT_TRUE(choose(Basic(false, { 2, 3, 4, 102 }), "dwi.nii", nii::Layout::Auto));
   EXPECT_EQ(choice.layout, nii::Layout::NotTensor);
+  EXPECT_FALSE(choice.assumed);
+  h = Basic(false, { 2, 3, 4 });
+  h.Put<std::int16_t>(68, nii::kIntentSymMatrix); // a matrix intent on one value a voxel
+  ASSERT_TRUE(choose(h, "t.nii", nii::Layout::Auto));
+  EXPECT_EQ(choice.layout, nii::Layout::NotTensor);
+  EXPECT_TRUE(choice.assumed); // said in a warning
+  EXPECT_NE(choice.reason.find("expected 6"), std::string::npos) << choice.reason;
   ASSERT_TRUE(choose(Basic(false, { 2, 3, 4, 3 }), "/d/dti_V1.nii.gz", nii::Layout::Auto));
   EXPECT_EQ(choice.layout, nii::Layout::EigenSet);
   EXPECT_FALSE(choose(Basic(false, { 2, 3, 4, 102 }), "dwi.nii", nii::Layout::UpperTriangle));
