@@ -44,8 +44,10 @@
           dim[5] = 6 gives Lower Triangle; intent 1004 or 5-D with dim[5] = 9 gives Full 3x3;
           a 4-D file with 6 volumes and no intent is a guess: Diagonal First when its
           description starts with "MRtrix" (as mrconvert writes it), Upper Triangle (FSL)
-          otherwise, with a warning; anything else is read as scalars. Layout Information
-          says what was chosen.
+          otherwise, then checked against the values (a tensor's diagonal entries are
+          positive: the order in which they are, in at least 97% of the voxels, wins over a
+          header guess below 90%), with a warning; anything else is read as scalars. Layout
+          Information says what was chosen.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="TensorFrame" label="Tensor Frame" command="SetTensorFrame"
