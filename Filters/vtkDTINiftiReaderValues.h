@@ -54,40 +54,71 @@ using dtivtk::nrrdio::ForBlocks;
 using dtivtk::nrrdio::NonFiniteCounter;
 using Plan = vtkDTINiftiReaderPlan;
 
-// Converts the tensors into `values` (9 a voxel) and `mask`; false when aborted.
+// Writes Q d Q^T of voxel p into values[9 p ...], its Mask (0 for an all-zero d) and flag;
+// a non-finite tensor (in the file or once rotated into T) is zeroed and counted.
 template<class T>
-bool ConvertTensors(const Plan& plan, const nii::Image& file, const nii::Image* v[3],
-  const nii::Image* l[3], T* values, T* mask, unsigned char* flags, NonFiniteCounter& bad,
-  vtkAlgorithm* algorithm)
+inline void StoreTensor(const dti::Tensor& d, const Eigen::Matrix3d& q, vtkIdType p, T* values,
+  T* mask, unsigned char* flags, vtkIdType& bad)
 {
-  const Eigen::Matrix3d& q = plan.valueRotation;
-  const bool eigen = plan.choice.layout == nii::Layout::EigenSet;
+  const dti::Tensor out = q * d * q.transpose();
+  T* o = values + 9 * p;
+  bool finite = d.allFinite();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+    {
+      o[3 * r + c] = static_cast<T>(out(r, c));
+      finite = finite && std::isfinite(o[3 * r + c]);
+    }
+  if (!finite)
+  {
+    ++bad;
+    std::fill(o, o + 9, T(0));
+  }
+  if (flags)
+    flags[p] = finite ? 0 : 1;
+  mask[p] = finite && !(d.array() == 0).all() ? T(1) : T(0);
+}
+
+// The tensors of a dtifit eigen set (D = sum L_i v_i v_i^T per voxel).
+template<class T>
+bool ConvertEigenSet(const Plan& plan, const nii::Image* v[3], const nii::Image* l[3], T* values,
+  T* mask, unsigned char* flags, NonFiniteCounter& bad, vtkAlgorithm* algorithm)
+{
   return ForBlocks(algorithm, plan.voxels,
     [&](vtkIdType begin, vtkIdType end)
     {
       vtkIdType& badHere = bad.counts.Local();
       for (vtkIdType p = begin; p < end; ++p)
+        StoreTensor(nii::EigenSetTensor(v, l, static_cast<std::uint64_t>(p)), plan.valueRotation, p,
+          values, mask, flags, badHere);
+    });
+}
+
+// The tensors of a 6- or 9-value file stored as `Stored`: the values read in the file's own
+// type (RawAs, inline: no per-value type switch), scaled when scl_slope says so, in the
+// layout's order (DTITensor.h's ReadTensor).
+template<class T, class Stored>
+bool ConvertFile(const Plan& plan, const nii::Image& file, T* values, T* mask, unsigned char* flags,
+  NonFiniteCounter& bad, vtkAlgorithm* algorithm)
+{
+  const nii::LayoutInfo& info = nii::InfoOf(plan.choice.layout);
+  const bool scaled = file.HasScaling();
+  const double slope = file.Slope(), inter = file.Intercept();
+  return ForBlocks(algorithm, plan.voxels,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      vtkIdType& badHere = bad.counts.Local();
+      double raw[9];
+      for (vtkIdType p = begin; p < end; ++p)
       {
         const std::uint64_t voxel = static_cast<std::uint64_t>(p);
-        const dti::Tensor d = eigen ? nii::EigenSetTensor(v, l, voxel)
-                                    : nii::FileTensor(file, plan.choice.layout, voxel);
-        const dti::Tensor out = q * d * q.transpose();
-        T* o = values + 9 * p;
-        bool finite = d.allFinite();
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c)
-          {
-            o[3 * r + c] = static_cast<T>(out(r, c));
-            finite = finite && std::isfinite(o[3 * r + c]);
-          }
-        if (!finite)
+        for (int c = 0; c < info.values; ++c)
         {
-          ++badHere;
-          std::fill(o, o + 9, T(0));
+          const double x = static_cast<double>(file.RawAs<Stored>(voxel, c));
+          raw[c] = scaled ? x * slope + inter : x;
         }
-        if (flags)
-          flags[p] = finite ? 0 : 1;
-        mask[p] = finite && !(d.array() == 0).all() ? T(1) : T(0);
+        StoreTensor(
+          dti::ReadTensor(raw, info.order), plan.valueRotation, p, values, mask, flags, badHere);
       }
     });
 }
@@ -239,8 +270,18 @@ inline bool FillArrays(const Plan& plan, const nii::Image& file,
     dtivtk::AllocateTuples(tensors.GetPointer(), points);
     mask->SetName("Mask");
     dtivtk::AllocateTuples(mask.GetPointer(), points);
-    completed = ConvertTensors(plan, file, vectors, values, tensors->GetPointer(0),
-      mask->GetPointer(0), flags, bad, algorithm);
+    using T = typename std::remove_pointer_t<decltype(tensors.GetPointer())>::ValueType;
+    T* out = tensors->GetPointer(0);
+    T* confidence = mask->GetPointer(0);
+    if (plan.choice.layout == nii::Layout::EigenSet)
+      completed = ConvertEigenSet(plan, vectors, values, out, confidence, flags, bad, algorithm);
+    else
+      DispatchStored(plan.header.datatype,
+        [&](auto* tag)
+        {
+          using Stored = std::remove_pointer_t<decltype(tag)>;
+          completed = ConvertFile<T, Stored>(plan, file, out, confidence, flags, bad, algorithm);
+        });
     image->GetPointData()->SetTensors(tensors);
     image->GetPointData()->AddArray(mask);
   };

@@ -139,9 +139,11 @@ public:
   double Value(std::uint64_t voxel, std::uint64_t component) const
   {
     const double raw = this->Raw(voxel, component);
-    return this->Scaled ? raw * this->Slope + this->Inter : raw;
+    return this->Scaled ? raw * this->ScaleSlope + this->ScaleInter : raw;
   }
   bool HasScaling() const { return this->Scaled; }
+  double Slope() const { return this->ScaleSlope; }     ///< scl_slope in use (1 without scaling)
+  double Intercept() const { return this->ScaleInter; } ///< scl_inter in use (0 without scaling)
   /// Value `component` of `voxel` as stored, in the C++ type T of the file's datatype
   /// (exact for 64-bit integers, which a double would round).
   template<class T>
@@ -172,7 +174,7 @@ private:
   Header Info;
   bool Compressed = false;
   bool Scaled = false;
-  double Slope = 1, Inter = 0;
+  double ScaleSlope = 1, ScaleInter = 0;
   int Bytes = 0;
   std::uint64_t VoxelCount = 0, PerVoxel = 0, DiskSize = 0;
   const unsigned char* Values = nullptr;

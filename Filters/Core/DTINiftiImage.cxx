@@ -144,8 +144,8 @@ bool Image::OpenHeader(const std::string& path, std::string& error)
   // nifti1.h: a slope of 0 means no scaling; a NaN slope (nibabel writes it) too.
   this->Scaled = std::isfinite(slope) && slope != 0 &&
     (slope != 1 || (std::isfinite(this->Info.sclInter) && this->Info.sclInter != 0));
-  this->Slope = this->Scaled ? slope : 1;
-  this->Inter = this->Scaled && std::isfinite(this->Info.sclInter) ? this->Info.sclInter : 0;
+  this->ScaleSlope = this->Scaled ? slope : 1;
+  this->ScaleInter = this->Scaled && std::isfinite(this->Info.sclInter) ? this->Info.sclInter : 0;
   if (!this->Compressed)
   {
     const double needed = this->Info.voxOffset + static_cast<double>(this->ValueBytes());
