@@ -1,6 +1,10 @@
 // DTITracker.h: streamline tractography along e1 of an interpolated tensor field (paper
 // section 3.1), VTK-free. Used by vtkDTIFiberTracking and by the C++ tests and benchmark.
 //
+// Schemes: Euler, midpoint, classical RK4 and Dormand-Prince 5(4), each defined once as its
+// Butcher tableau (DTIButcherTableau.h) and run by one loop (DTITrackerSteps.h); the adaptive
+// method's step size from DTIStepController.h.
+//
 // Contract (tested in Testing/Cxx/TestTracking*.cxx):
 // - Direction field: e1 of the field's tensor, its sign aligned at EVERY stage: the first stage
 //   of a step with the previous step's first-stage direction, every other stage (and the new
@@ -154,22 +158,25 @@ private:
   Termination Classify(const PrincipalDirection& pd, const Vector3& reference, Probe& out) const;
   bool Evaluate2(const Vector3& xa, const Vector3& ra, Probe& a, const Vector3& xb,
     const Vector3& rb, Probe& b) const;
-  bool FixedStep2(const Half& a, const Half& b, Vector3& x1a, Probe& na, Vector3& x1b,
-    Probe& nb) const;
+  template <int L>
+  bool EvaluateLanes(
+    const Vector3* x, const Vector3* reference, Probe* const* out, Termination& failed) const;
+  template <class Scheme, int L>
+  bool Attempt(Half* const* half, const double* h, Vector3* x1, Probe* next, double* error,
+    Termination& failed) const;
   void Record(const Vector3& x, double arc, const Probe& p, FiberColumns& out) const;
   Termination TraceHalf(Half& half) const;
   Termination Step(Half& half) const;
   void Commit(Half& half, double step, double remaining, const Vector3& x1, const Probe& next) const;
-  bool FixedStep(const Half& half, Vector3& x1, Probe& next, Termination& failed) const;
-  Termination DormandPrince(const Half& half, double step, Vector3& x1, Probe& next,
-    double& error) const;
-  bool DormandPrince2(const Half& a, const Half& b, Vector3& x1a, Probe& na, double& ea,
-    Vector3& x1b, Probe& nb, double& eb) const;
+  template <class Scheme>
+  Termination FixedStep(Half& half, double step, double remaining) const;
   bool Control(Half& half, double& step, double remaining, double error, bool canShrink,
     bool& rejectedBefore) const;
   Termination AdaptiveStep(Half& half, double step, int attempt, bool rejectedBefore,
     double remaining) const;
+  template <class Scheme>
   void TraceHalvesTogether(Half& a, Half& b, Termination& endA, Termination& endB) const;
+  void TraceBoth(Half& back, Half& front, Termination& backEnd, Termination& frontEnd) const;
 
   const Field& F;
   TrackingParameters P;
