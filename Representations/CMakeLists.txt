@@ -12,9 +12,17 @@ include("${DTIFIBERS_VTK_ENCODE_STRING}")
 # GLSL snippets, embedded as C strings; the mapper assembles its shaders from the ones the
 # features in use need (docs/rendering.md).
 set(shader_files
+  shaders/dtiFiberIds.glsl
+  shaders/dtiFlatLightFS.glsl
   shaders/dtiLineFrameFS.glsl
+  shaders/dtiLineFrameVS.glsl
   shaders/dtiLineLightingFS.glsl
   shaders/dtiShadowLookupFS.glsl
+  shaders/dtiShadowVS.glsl
+  shaders/dtiShadowedLightFS.glsl
+  shaders/dtiTangentColorFS.glsl
+  shaders/dtiTangentColorVS.glsl
+  shaders/dtiTangentVS.glsl
   shaders/dtiShadowMapVS.glsl
   shaders/dtiShadowMapGS.glsl
   shaders/dtiShadowMapFS.glsl)

@@ -1,8 +1,16 @@
 #include "vtkDTIIlluminatedLinesMapper.h"
 
+#include "dtiFiberIds.h"
+#include "dtiFlatLightFS.h"
 #include "dtiLineFrameFS.h"
+#include "dtiLineFrameVS.h"
 #include "dtiLineLightingFS.h"
 #include "dtiShadowLookupFS.h"
+#include "dtiShadowVS.h"
+#include "dtiShadowedLightFS.h"
+#include "dtiTangentColorFS.h"
+#include "dtiTangentColorVS.h"
+#include "dtiTangentVS.h"
 #include "vtkDTILineAttributes.h"
 #include "vtkDTILineShadowMap.h"
 
@@ -31,12 +39,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 vtkStandardNewMacro(vtkDTIIlluminatedLinesMapper);
 
 namespace
 {
+// The vertex attributes of the snippets (shaders/dtiTangentVS.glsl, dtiShadowVS.glsl).
 const char* const kTangentAttribute = "dtiTangentMC";
 const char* const kFiberIdAttribute = "dtiFiberIdsMC";
 
@@ -52,8 +60,56 @@ struct Varying
 
 void Append(std::string& source, const std::string& tag, const std::string& code)
 {
-  vtkShaderProgram::Substitute(source, tag, tag + "\n" + code, false);
+  if (!code.empty())
+  {
+    vtkShaderProgram::Substitute(source, tag, tag + "\n" + code, false);
+  }
 }
+
+// The declarations and the code of the snippets a shader gets. A snippet (shaders/*.glsl) has
+// a "//DTI::Dec" part and a "//DTI::Impl" part (either may be missing; no marker: all code);
+// "//DTI::FiberIds" in a declaration part stands for dtiFiberIds.glsl, the id packing that the
+// shadow-map pass shares.
+struct ShaderParts
+{
+  enum Use
+  {
+    Both,
+    DeclarationsOnly
+  };
+  std::string declarations, code;
+
+  void Add(const char* snippet, Use use = Both)
+  {
+    this->declarations += DeclarationsOf(snippet);
+    if (use == Both)
+    {
+      this->code += CodeOf(snippet);
+    }
+  }
+  static std::string DeclarationsOf(const std::string& snippet)
+  {
+    const std::size_t dec = snippet.find("//DTI::Dec\n");
+    if (dec == std::string::npos)
+    {
+      return "";
+    }
+    const std::size_t begin = dec + std::string("//DTI::Dec\n").size();
+    const std::size_t end = snippet.find("//DTI::Impl\n", begin);
+    std::string part = snippet.substr(begin, end == std::string::npos ? end : end - begin);
+    vtkShaderProgram::Substitute(part, "//DTI::FiberIds", dtiFiberIds, false);
+    return part;
+  }
+  static std::string CodeOf(const std::string& snippet)
+  {
+    const std::size_t impl = snippet.find("//DTI::Impl\n");
+    if (impl != std::string::npos)
+    {
+      return snippet.substr(impl + std::string("//DTI::Impl\n").size());
+    }
+    return snippet.find("//DTI::Dec\n") == std::string::npos ? snippet : "";
+  }
+};
 } // namespace
 
 vtkDTIIlluminatedLinesMapper::vtkDTIIlluminatedLinesMapper()
@@ -294,93 +350,64 @@ void vtkDTIIlluminatedLinesMapper::ReplaceShaderCoincidentOffset(
 void vtkDTIIlluminatedLinesMapper::ReplaceShaderNormal(
   std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* actor)
 {
-  std::string vs = shaders[vtkShader::Vertex]->GetSource();
-  std::string gs = shaders[vtkShader::Geometry]->GetSource();
-  std::string fs = shaders[vtkShader::Fragment]->GetSource();
-
+  // The snippets of the features in use (shaders/*.glsl), and the varyings they pass from the
+  // vertex to the fragment shader.
+  ShaderParts vs, fs;
   std::vector<Varying> varyings;
-  std::ostringstream vsDec;
-  std::ostringstream vsImpl;
-  std::ostringstream fsDec;
   if (this->NeedsLineFrame() || this->TangentColoring)
   {
-    vsDec << "in vec3 " << kTangentAttribute << ";\n";
+    vs.Add(dtiTangentVS);
   }
   if (this->NeedsLineFrame())
   {
-    // Tangents transform with the model-view matrix itself (not its inverse transpose).
-    vsDec << "uniform mat3 dtiTangentMatrix;\n"
-             "uniform mat4 dtiMCVCMatrix;\n";
-    vsImpl << "dtiTangentVCVSOutput = dtiTangentMatrix * " << kTangentAttribute << ";\n"
-           << "dtiVertexVCVSOutput = (dtiMCVCMatrix * vertexMC).xyz;\n";
+    vs.Add(dtiLineFrameVS);
     varyings.push_back({ "vec3", "dtiTangentVC", false });
     varyings.push_back({ "vec3", "dtiVertexVC", false });
-    fsDec << "uniform vec3 dtiLightDirectionVC; // toward the light\n";
+    fs.Add(dtiLineFrameFS, ShaderParts::DeclarationsOnly); // its code goes to Light::Impl
   }
   if (this->LineLighting)
   {
-    fsDec << "uniform float dtiSpecularIntensity;\n"
-             "uniform vec3 dtiSpecularColor;\n"
-             "uniform float dtiSpecularPower;\n";
+    fs.Add(dtiLineLightingFS, ShaderParts::DeclarationsOnly);
   }
   if (this->TangentColoring)
   {
-    // Model coordinates: the data's own axes, as in direction-encoded colour maps.
-    vsImpl << "dtiTangentColorVSOutput = abs(" << kTangentAttribute << ");\n";
+    vs.Add(dtiTangentColorVS);
     varyings.push_back({ "vec3", "dtiTangentColor", false });
   }
   if (this->ShadowCode())
   {
-    vsDec << "in vec3 " << kFiberIdAttribute << ";\n"
-          << "uniform mat4 dtiMCLightMatrix;\n";
-    vsImpl << "dtiLightCoordVSOutput = (dtiMCLightMatrix * vertexMC).xyz * 0.5 + 0.5;\n"
-           << "dtiIdsVSOutput = uvec2(uint(" << kFiberIdAttribute << ".x) + (uint("
-           << kFiberIdAttribute << ".y) << 16u) + 1u, uint(" << kFiberIdAttribute << ".z));\n";
+    vs.Add(dtiShadowVS);
     varyings.push_back({ "vec3", "dtiLightCoord", false });
     varyings.push_back({ "uvec2", "dtiIds", true });
-    fsDec << dtiShadowLookupFS;
+    fs.declarations += dtiShadowLookupFS; // declares the two shadow varyings itself
   }
-  else
-  {
-    for (const Varying& v : varyings)
-    {
-      fsDec << "in " << v.Type << " " << v.Name << "VSOutput;\n";
-    }
-  }
-  std::ostringstream gsDec;
-  std::ostringstream gsImpl;
+  std::string gsDec, gsImpl;
   for (const Varying& v : varyings)
   {
-    const char* flat = v.Flat ? "flat " : "";
-    vsDec << flat << "out " << v.Type << " " << v.Name << "VSOutput;\n";
-    gsDec << flat << "in " << v.Type << " " << v.Name << "VSOutput[];\n"
-          << flat << "out " << v.Type << " " << v.Name << "GSOutput;\n";
-    // Flat values come from the segment's last vertex, as GL_LINES would provoke them.
-    gsImpl << v.Name << "GSOutput = " << v.Name << "VSOutput[" << (v.Flat ? "1" : "i")
-           << "];\n";
-  }
-  if (this->ShadowCode())
-  {
-    // dtiShadowLookupFS declares the shadow varyings itself; declare the others.
-    for (const Varying& v : varyings)
+    const std::string flat = v.Flat ? "flat " : "";
+    const std::string type = v.Type, name = v.Name;
+    vs.declarations += flat + "out " + type + " " + name + "VSOutput;\n";
+    // The wide-line geometry shader passes each on; flat values come from the segment's last
+    // vertex, as GL_LINES would provoke them.
+    gsDec += flat + "in " + type + " " + name + "VSOutput[];\n" + flat + "out " + type + " " +
+      name + "GSOutput;\n";
+    gsImpl += name + "GSOutput = " + name + "VSOutput[" + (v.Flat ? "1" : "i") + "];\n";
+    if (!(this->ShadowCode() && (name == "dtiLightCoord" || name == "dtiIds")))
     {
-      if (std::string(v.Name) != "dtiLightCoord" && std::string(v.Name) != "dtiIds")
-      {
-        fsDec << "in " << v.Type << " " << v.Name << "VSOutput;\n";
-      }
+      fs.declarations += flat + "in " + type + " " + name + "VSOutput;\n";
     }
   }
-  if (!varyings.empty() || this->LineLighting)
-  {
-    Append(vs, "//VTK::Normal::Dec", vsDec.str());
-    Append(vs, "//VTK::Normal::Impl", vsImpl.str());
-    Append(gs, "//VTK::Normal::Dec", gsDec.str());
-    Append(gs, "//VTK::Normal::Impl", gsImpl.str());
-    Append(fs, "//VTK::Normal::Dec", fsDec.str());
-  }
-  shaders[vtkShader::Vertex]->SetSource(vs);
-  shaders[vtkShader::Geometry]->SetSource(gs);
-  shaders[vtkShader::Fragment]->SetSource(fs);
+  std::string vsSource = shaders[vtkShader::Vertex]->GetSource();
+  std::string gsSource = shaders[vtkShader::Geometry]->GetSource();
+  std::string fsSource = shaders[vtkShader::Fragment]->GetSource();
+  Append(vsSource, "//VTK::Normal::Dec", vs.declarations);
+  Append(vsSource, "//VTK::Normal::Impl", vs.code);
+  Append(gsSource, "//VTK::Normal::Dec", gsDec);
+  Append(gsSource, "//VTK::Normal::Impl", gsImpl);
+  Append(fsSource, "//VTK::Normal::Dec", fs.declarations);
+  shaders[vtkShader::Vertex]->SetSource(vsSource);
+  shaders[vtkShader::Geometry]->SetSource(gsSource);
+  shaders[vtkShader::Fragment]->SetSource(fsSource);
   this->Superclass::ReplaceShaderNormal(shaders, ren, actor);
 }
 
@@ -389,14 +416,9 @@ void vtkDTIIlluminatedLinesMapper::ReplaceShaderColor(
 {
   if (this->TangentColoring)
   {
-    // After VTK's colour code (which the superclass puts at the tag): |T| replaces the
-    // colour, the opacity stays.
+    // After VTK's colour code, which the superclass puts at the tag.
     std::string fs = shaders[vtkShader::Fragment]->GetSource();
-    Append(fs, "//VTK::Color::Impl",
-      "  vec3 dtiTangentRGB = length(dtiTangentColorVSOutput) > 0.0\n"
-      "    ? normalize(dtiTangentColorVSOutput) : vec3(0.5);\n"
-      "  ambientColor = ambientIntensity * dtiTangentRGB;\n"
-      "  diffuseColor = diffuseIntensity * dtiTangentRGB;\n");
+    Append(fs, "//VTK::Color::Impl", ShaderParts::CodeOf(dtiTangentColorFS));
     shaders[vtkShader::Fragment]->SetSource(fs);
   }
   this->Superclass::ReplaceShaderColor(shaders, ren, actor);
@@ -411,20 +433,12 @@ void vtkDTIIlluminatedLinesMapper::ReplaceShaderLight(
     this->Superclass::ReplaceShaderLight(shaders, ren, actor);
     return;
   }
-  std::string code = dtiLineFrameFS;
+  std::string code = ShaderParts::CodeOf(dtiLineFrameFS);
   if (this->ShadowCode())
   {
-    code += "  dtiLit = 1.0 - dtiShadowStrength *\n"
-            "    dtiShadowFraction(sqrt(max(0.0, 1.0 - dtiLT * dtiLT)));\n";
+    code += ShaderParts::CodeOf(dtiShadowedLightFS);
   }
-  if (this->LineLighting)
-  {
-    code += dtiLineLightingFS;
-  }
-  else
-  {
-    code += "  gl_FragData[0] = vec4(ambientColor + dtiLit * diffuseColor, opacity);\n";
-  }
+  code += ShaderParts::CodeOf(this->LineLighting ? dtiLineLightingFS : dtiFlatLightFS);
   // No tag is left behind: VTK's light code must not overwrite this colour.
   std::string fs = shaders[vtkShader::Fragment]->GetSource();
   vtkShaderProgram::Substitute(fs, "//VTK::Light::Impl", code, false);

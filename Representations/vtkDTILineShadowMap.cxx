@@ -2,6 +2,7 @@
 
 #include "dtiShadowMapFS.h"
 #include "dtiShadowMapGS.h"
+#include "dtiFiberIds.h"
 #include "dtiShadowMapVS.h"
 
 #include <vtkMatrix4x4.h>
@@ -22,6 +23,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+
+namespace
+{
+// The shadow-map vertex shader with the id packing it shares with the main pass.
+std::string ShadowMapVS()
+{
+  std::string vs = dtiShadowMapVS;
+  vtkShaderProgram::Substitute(vs, "//DTI::FiberIds", dtiFiberIds, false);
+  return vs;
+}
+} // namespace
 
 vtkStandardNewMacro(vtkDTILineShadowMap);
 
@@ -205,7 +217,7 @@ bool vtkDTILineShadowMap::Render(vtkOpenGLRenderWindow* renWin,
   {
     // The define goes after the first line, which the shader cache turns into #version.
     static const std::string wideVS = []() {
-      std::string vs = dtiShadowMapVS;
+      std::string vs = ShadowMapVS();
       vs.insert(vs.find('\n') + 1, "#define DTI_WIDE_LINES\n");
       return vs;
     }();
@@ -214,8 +226,9 @@ bool vtkDTILineShadowMap::Render(vtkOpenGLRenderWindow* renWin,
   }
   else
   {
+    static const std::string narrowVS = ShadowMapVS();
     this->Program =
-      renWin->GetShaderCache()->ReadyShaderProgram(dtiShadowMapVS, dtiShadowMapFS, "");
+      renWin->GetShaderCache()->ReadyShaderProgram(narrowVS.c_str(), dtiShadowMapFS, "");
   }
   bool ok = this->Program != nullptr;
   if (ok)

@@ -1,3 +1,6 @@
+//DTI::Dec
+uniform vec3 dtiLightDirectionVC; // toward the light
+//DTI::Impl
   // The line's frame at this fragment, shared by line lighting and the shadow test: unit
   // tangent T (zero on a fiber of zero length, which then counts as perpendicular to every
   // direction), V toward the camera, L (dtiLightDirectionVC) toward the light.

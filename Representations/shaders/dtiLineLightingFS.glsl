@@ -1,3 +1,8 @@
+//DTI::Dec
+uniform float dtiSpecularIntensity;
+uniform vec3 dtiSpecularColor;
+uniform float dtiSpecularPower;
+//DTI::Impl
   // Line lighting, Peeters et al. 2006 Eqs. 2-4 (after Stalling, Zoeckler and Hege): a line
   // has a plane of normals; N is the one in the plane of T and L that maximizes L.N and V.R.
   // dtiT, dtiV, dtiLT, dtiVT and dtiLit (1, or less in shadow) come before this snippet.

@@ -15,10 +15,10 @@ flat out uvec2 dtiIdsVS;
 #else
 flat out uvec2 dtiIds;
 #endif
+//DTI::FiberIds
 
 void main()
 {
   gl_Position = dtiMCLightMatrix * vertexMC;
-  dtiIds = uvec2(uint(dtiFiberIdsMC.x) + (uint(dtiFiberIdsMC.y) << 16u) + 1u,
-    uint(dtiFiberIdsMC.z));
+  dtiIds = dtiPackFiberIds(dtiFiberIdsMC);
 }

@@ -1,0 +1,3 @@
+//DTI::Dec
+// Unit tangent per vertex (vtkDTILineAttributes' "dtiTangent"), model coordinates.
+in vec3 dtiTangentMC;
