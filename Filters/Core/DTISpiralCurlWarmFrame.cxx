@@ -116,11 +116,13 @@ inline bool ScaledTensor(const Tensor& d, Eigen::Matrix3d& s, int& e)
   return true;
 }
 
-// The lockstep step, chosen at run time: with FMA where the CPU has AVX2 and FMA and the
-// compiler built DTISpiralCurlWarmStepFma.cxx; else AVX2 or SSE2 without FMA, which give the
-// same bits as each other (no FMA, sums in a fixed order). Both WarmEigenSystem and
-// FiberEigenSystems call this one, so they agree bit for bit on any machine; UseWarmStep
-// changes it for tests.
+// The lockstep step, chosen at run time: AVX2 where the CPU has it, else SSE2; the two give the
+// same bits (no FMA, sums in a fixed order), so the curl's output is the same on every x86-64
+// CPU. The FMA build (DTISpiralCurlWarmStepFma.cxx) differs in the last bits and is not chosen
+// by default: its gain on the curl filter's workloads was within the noise of BenchSpiralCurl
+// (DTI_WARM_STEP=fma against avx2, 2026-12-18), not worth output that depends on the CPU; tests
+// and benchmarks can still ask for it (UseWarmStep). Both WarmEigenSystem and FiberEigenSystems
+// call this one, so they agree bit for bit.
 void StepLanesDefault(warm::Lanes& x)
 {
   warm::StepLanes(x);
@@ -140,7 +142,7 @@ StepFunction StepOf(WarmStep step)
   switch (step)
   {
     case WarmStep::Fastest:
-      return fma ? warm::kStepLanesFma : avx2 ? &StepLanesAvx2 : &StepLanesDefault;
+      return avx2 ? &StepLanesAvx2 : &StepLanesDefault;
     case WarmStep::Sse2:
       return &StepLanesDefault;
     case WarmStep::Avx2:

@@ -66,7 +66,8 @@ struct WarmFrame
 
 /// The builds of the lockstep step (DTISpiralCurlWarmStep.h). Sse2 and Avx2 (no FMA) give the
 /// same bits; Fma (AVX2 with fused multiply-adds) differs from them in the last bits, within
-/// the same error bounds. By default the fastest the CPU has runs.
+/// the same error bounds. By default (Fastest) AVX2 or SSE2 runs, whichever the CPU has: the same
+/// bits on every x86-64 CPU; Fma only when asked for.
 enum class WarmStep
 {
   Fastest,

@@ -287,6 +287,22 @@ void EigenTimings(const char* name, const Fibers& f, int repetitions)
 int main(int argc, char** argv)
 {
   const int threads = argc > 1 ? std::max(1, std::atoi(argv[1])) : 2;
+  // DTI_WARM_STEP=sse2|avx2|fma times one build of the warm eigen step (default: the one the
+  // plugin uses, dti::curl::WarmStep::Fastest).
+  if (const char* step = std::getenv("DTI_WARM_STEP"))
+  {
+    const std::string s = step;
+    const auto which = s == "sse2" ? dti::curl::WarmStep::Sse2
+      : s == "avx2"                ? dti::curl::WarmStep::Avx2
+      : s == "fma"                 ? dti::curl::WarmStep::Fma
+                                   : dti::curl::WarmStep::Fastest;
+    if (!dti::curl::UseWarmStep(which))
+    {
+      std::fprintf(stderr, "DTI_WARM_STEP=%s: not on this CPU or build\n", step);
+      return 1;
+    }
+    std::printf("warm step: %s\n", step);
+  }
   const int repetitions = argc > 2 ? std::max(1, std::atoi(argv[2])) : 7;
   // Optional: only the workloads whose name contains this (for profiling one of them).
   const std::string only = argc > 3 ? argv[3] : "";

@@ -427,6 +427,14 @@ TEST(SpiralCurlWarmFrame, StepBuildsAgree)
     EXPECT_LT(angle, 2e-14) << names[b];
     EXPECT_LT(value, 4 * DBL_EPSILON) << names[b];
   }
+  // The default build (what the curl filter runs) gives the SSE2 bits, on any x86-64 CPU.
+  ASSERT_TRUE(curl::UseWarmStep(curl::WarmStep::Fastest));
+  for (std::size_t f = 0; f < fibers.size(); ++f)
+  {
+    const std::vector<EigenSystem> fastest = Warm(fibers[f]);
+    for (std::size_t k = 0; k < fibers[f].size(); ++k)
+      ASSERT_TRUE(SameBits(fastest[k], results[0][f][k])) << "default != SSE2 at " << f << " " << k;
+  }
 }
 
 // The vectorizable sin / cos of SynthesizeFiber (DTISpiralCurl.h): within ~1 ulp of the exact
