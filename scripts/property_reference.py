@@ -19,7 +19,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OUTPUT = os.path.join(ROOT, "docs", "property-reference.md")
 PROPERTY_TAGS = ("IntVectorProperty", "DoubleVectorProperty", "StringVectorProperty",
                  "InputProperty", "ProxyProperty", "IdTypeVectorProperty")
-PROXY_TAGS = ("SourceProxy", "ReaderProxy", "RepresentationProxy", "Proxy")
+PROXY_TAGS = ("SourceProxy", "ReaderProxy", "WriterProxy", "RepresentationProxy", "Proxy")
 
 
 def text_of(element):
