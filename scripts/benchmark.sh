@@ -14,6 +14,8 @@
 #                                        three workloads, 2 and 1 threads, then the core)
 #   ./scripts/benchmark.sh curl-sampling -> docs/spiral-curl.md SamplesPerTurn table (printed)
 #                                        and docs/spiral-curl-sampling.png
+#   ./scripts/benchmark.sh tractogram -> docs/tractogram-formats.md speed and memory table
+#   ./scripts/benchmark.sh nifti      -> docs/nifti-tensors.md speed and memory table
 #   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
 #   ./scripts/benchmark.sh shadow-map -> docs/rendering.md shadow map size table (printed) and
 #                                        docs/shadow-map-accuracy.png
@@ -57,6 +59,13 @@ case "$which" in
   shadow-map)
     dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/shadow_map_accuracy.py" \
       --plugin "$(dti_plugin)" --plot "$DTI_ROOT/docs/shadow-map-accuracy.png" "$@" ;;
+  tractogram)
+    # docs/tractogram-formats.md: 1M streamlines x 100 points (1.2 GB .tck) read by the reader,
+    # nibabel and MRtrix3 (--quick: 100k); the peers are installed by common.sh.
+    /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/tractogram_io.py" --plugin "$(dti_plugin)" "$@" ;;
+  nifti)
+    # docs/nifti-tensors.md: DTI Nifti Reader against nibabel on a 4.4M-voxel tensor volume.
+    /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/nifti_reader.py" --build "$DTI_BUILD" "$@" ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
-  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|rendering|shadow-map [arguments]" >&2; exit 2 ;;
+  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|rendering|shadow-map [arguments]" >&2; exit 2 ;;
 esac
