@@ -9,13 +9,14 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTITractogramWriter
     vtkDTINiftiReader
     vtkDTISpiralCurl
-  HEADERS
-    vtkDTIParallel.h
   PRIVATE_HEADERS
+    vtkDTIParallel.h
     vtkDTIMemoryBudget.h
     vtkDTINrrdReaderConvert.h
     vtkDTINiftiReaderValues.h
-  SOURCES vtkDTISpiralCurlChecks.cxx
+  SOURCES
+    vtkDTISpiralCurlChecks.cxx
+    vtkDTIParallel.cxx # selects the threaded SMP backend when the library loads
   PRIVATE_CLASSES
     vtkDTITensorArrays
     vtkDTIArrayMemory

@@ -33,7 +33,6 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
-#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkPolyDataAlgorithm.h>
 
@@ -60,8 +59,6 @@ public:
   vtkTypeMacro(vtkDTIFiberTracking, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
-  vtkDTIThreadedProcessRequestMacro();
 
   /// The seed points (port 1, optional). Without it, the built-in seeding applies.
   void SetSourceConnection(vtkAlgorithmOutput* output);

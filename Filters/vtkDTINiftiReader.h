@@ -40,7 +40,6 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
-#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkImageAlgorithm.h>
 
@@ -64,8 +63,6 @@ public:
   vtkTypeMacro(vtkDTINiftiReader, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
-  vtkDTIThreadedProcessRequestMacro();
 
   ///@{
   /// The .nii or .nii.gz file to read (for a dtifit set: the _V1 file).

@@ -31,7 +31,6 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
-#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkImageAlgorithm.h>
 
@@ -42,8 +41,6 @@ public:
   vtkTypeMacro(vtkDTINrrdReader, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
-  vtkDTIThreadedProcessRequestMacro();
 
   ///@{
   /// The .nrrd or .nhdr file to read.

@@ -12,7 +12,6 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
-#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkImageAlgorithm.h>
 
@@ -23,8 +22,6 @@ public:
   vtkTypeMacro(vtkDTIPhantomSource, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
-  vtkDTIThreadedProcessRequestMacro();
 
   enum PatternType
   {

@@ -2,7 +2,6 @@
 
 #include "DTISpiralCurl.h"
 #include "vtkDTIMemoryBudget.h"
-#include "vtkDTIParallel.h"
 #include "vtkDTITensorArrays.h"
 
 #include <vtkCellArray.h>
@@ -164,7 +163,7 @@ vtkTypeBool vtkDTISpiralCurl::ProcessRequest(
   {
     return this->RequestDataObject(request, in, out);
   }
-  return dtivtk::WithThreads([&] { return this->Superclass::ProcessRequest(request, in, out); });
+  return this->Superclass::ProcessRequest(request, in, out);
 }
 
 int vtkDTISpiralCurl::RequestDataObject(

@@ -61,8 +61,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Makes the output a vtkPolyData, or for a composite input a composite dataset of the input's
-  /// type; runs the other passes on threads even where ParaView left vtkSMPTools sequential
-  /// (vtkDTIParallel.h).
+  /// type.
   vtkTypeBool ProcessRequest(
     vtkInformation* request, vtkInformationVector** in, vtkInformationVector* out) override;
 

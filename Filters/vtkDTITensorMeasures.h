@@ -16,7 +16,6 @@
 #pragma once
 
 #include "DTIFibersFiltersModule.h" // for export macro
-#include "vtkDTIParallel.h"         // for vtkDTIThreadedProcessRequestMacro
 
 #include <vtkDataSetAlgorithm.h>
 
@@ -30,8 +29,6 @@ public:
   vtkTypeMacro(vtkDTITensorMeasures, vtkDataSetAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Runs on threads even where ParaView left vtkSMPTools sequential (vtkDTIParallel.h).
-  vtkDTIThreadedProcessRequestMacro();
 
   ///@{
   /// "Eigenvalues": l1 >= l2 >= l3 (3 components, signed). Default off.

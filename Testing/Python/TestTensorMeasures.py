@@ -1,5 +1,9 @@
 """DTI Tensor Measures: defaults, every array against an independent numpy computation, 6- and
-9-component input, point and cell tensors, and identical output for 1 and 2 threads."""
+9-component input, point and cell tensors, and identical output for 1 and 2 threads. Also the
+SMP backend that the plugin selects when it loads (vtkDTIParallel.h)."""
+import os
+import subprocess
+
 import numpy as np
 
 import dtitest
@@ -19,10 +23,24 @@ NAMES = ["Eigenvalues", "E1", "E2", "E3", "FA", "RA", "Cl", "Cp", "Cs",
 
 phantom = simple.DTIPhantom(Pattern=7, Dimensions=[24, 20, 12], NoiseLevel=0.5, NoiseSeed=3)
 
-# The filters run threaded without touching the process-wide vtkSMPTools backend.
+# The plugin chose threads once, when it loaded, unless the user chose a backend; a run leaves
+# the backend as it is.
+chosen = os.environ.get("VTK_SMP_BACKEND_IN_USE")
 backend = vtkSMPTools.GetBackend()
+check(backend == (chosen or "STDThread"),
+      "backend after loading the plugin: %s (VTK_SMP_BACKEND_IN_USE=%s)" % (backend, chosen))
 dtitest.fetch(simple.DTITensorMeasures(Input=phantom))
 check(vtkSMPTools.GetBackend() == backend, "the SMP backend is still %s after a run" % backend)
+# The user's choice wins: with VTK_SMP_BACKEND_IN_USE=Sequential the plugin leaves it alone.
+probe = ("from paraview import simple\n"
+         "from vtkmodules.vtkCommonCore import vtkSMPTools\n"
+         "simple.LoadPlugin(%r, remote=False, ns=vars(simple))\n"
+         "print('BACKEND', vtkSMPTools.GetBackend())\n" % dtitest.args().plugin)
+env = dict(os.environ, VTK_SMP_BACKEND_IN_USE="Sequential")
+done = subprocess.run(["/usr/bin/pvpython", "--dr", "-c", probe], env=env, capture_output=True,
+                      text=True, timeout=300)
+check("BACKEND Sequential" in done.stdout,
+      "VTK_SMP_BACKEND_IN_USE=Sequential is kept: %s" % done.stdout.strip()[-80:])
 
 # Defaults: only FA is added; nothing else is computed or allocated.
 default = dtitest.fetch(simple.DTITensorMeasures(Input=phantom))
