@@ -107,6 +107,19 @@ def main():
                 pass
         seconds = time.perf_counter() - t
     rows.append(("`read()` into a 64 MiB buffer (the page cache's speed)", seconds, float("nan")))
+    # The floor of a reader that returns arrays of its own: read() into fresh memory (as the
+    # plugin allocates its columns), the file's size alone and with the rest of our output
+    # (32-bit connectivity, offsets and FiberId: 4 bytes a point, 12 a streamline).
+    fresh = os.path.join(args.dir, "read_fresh")
+    subprocess.run(["cc", "-O2", os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                              "read_fresh.c"), "-o", fresh], check=True)
+    floor = timed([fresh, tck], True)
+    rows.append(("`read()` into fresh memory of the file's size (the floor of any array reader)",
+                 floor[0], floor[1]))
+    rest = 4 * streamlines * 100 + 12 * streamlines
+    floor_all = timed([fresh, tck, str(rest)], True)
+    rows.append(("  the same plus the rest of our output (connectivity, offsets, FiberId)",
+                 floor_all[0], floor_all[1]))
     env_py = [sys.executable if "pvpython" not in sys.executable else "/usr/bin/python3"]
     base = timed(["/usr/bin/pvpython", "-c", OURS, args.plugin], None)
     ours = timed(["/usr/bin/pvpython", "-c", OURS, args.plugin, tck], True)
@@ -133,7 +146,7 @@ def main():
         secs = "%.2f" % seconds if seconds == seconds else ""
         print("| %s | %s | %s | %s | %s |" % (name, secs, rate, mem, ratio))
     if not args.keep:
-        for f in (tck, copy):
+        for f in (tck, copy, fresh):
             if os.path.exists(f):
                 os.remove(f)
 
