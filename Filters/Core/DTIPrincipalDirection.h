@@ -22,6 +22,7 @@
 #pragma once
 
 #include "DTIEigenSystem.h"
+#include "DTITensor.h" // ReadTensor
 
 #include <Eigen/Geometry>
 
@@ -75,8 +76,7 @@ inline void ShapeOf(double l1, double l2, double l3, PrincipalDirection& out)
 
 inline void Fallback(const double t[6], PrincipalDirection& out)
 {
-  Tensor d;
-  d << t[0], t[3], t[5], t[3], t[1], t[4], t[5], t[4], t[2];
+  const Tensor d = ReadTensor(t, ComponentOrder::Vtk6); // t: XX YY ZZ XY YZ XZ
   const EigenSystem es = ComputeEigenSystem(d, EigenSolver::Iterative);
   out.finite = es.Valid();
   out.e1 = es.e1();
