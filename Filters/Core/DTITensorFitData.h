@@ -1,0 +1,69 @@
+// DTITensorFitData.h: private to DTITensorFit*.cxx, the precomputed scheme and the scratch.
+//
+// Parameters p = (Dxx, Dyy, Dzz, Dxy, Dxz, Dyz) * bScale, then ln S0. The six tensor columns of
+// the design matrix are divided by bScale (the largest kept b) so that every column is O(1):
+// the normal equations of the weighted fits are then well scaled (b = 3000 next to a column of
+// ones would square to a 1e7 spread of pivots for nothing).
+#pragma once
+
+#include "DTITensorFit.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace dti
+{
+namespace fit
+{
+using Vector7 = Eigen::Matrix<double, 7, 1>;
+using Matrix7 = Eigen::Matrix<double, 7, 7>;
+
+/// The scheme as Prepare leaves it (Fitter::Data is this; the helpers below take it by name).
+struct SchemeData
+{
+  Options options;
+  std::vector<int> kept;      ///< indices of the volumes fitted (b0 and b <= maximumB)
+  std::vector<double> rows;   ///< kept.size() x 8: the scaled design row, padded with 0
+  std::vector<double> pinv;   ///< kept.size() x 8: column i of the pseudo-inverse, padded
+  double bScale = 1.0;        ///< largest kept b (after |g|^2 scaling), s/mm^2
+  int volumeCount = 0;        ///< volumes of the scheme (signals per voxel)
+  int b0Count = 0;
+  int weightedCount = 0;
+  int leftOut = 0;            ///< volumes above maximumB
+  bool scaledByNorm = false;  ///< some |g| differed from 1 by more than 1e-6
+  std::vector<double> shells; ///< distinct kept b-values (rounded to 1 s/mm^2), ascending
+};
+
+struct Fitter::Data : SchemeData
+{
+};
+
+/// Per-thread scratch, sized for one scheme on first use (no allocation afterwards).
+struct Fitter::Workspace
+{
+  std::vector<double> y;       ///< log signal (or signal for NLLS), per kept volume
+  std::vector<double> s;       ///< the signal, per kept volume
+  std::vector<double> w;       ///< weight per kept volume, 0 = not used
+  std::vector<double> f;       ///< model signal, per kept volume
+  void Size(std::size_t n)
+  {
+    if (y.size() != n)
+    {
+      y.assign(n, 0.0);
+      s.assign(n, 0.0);
+      w.assign(n, 0.0);
+      f.assign(n, 0.0);
+    }
+  }
+};
+
+/// Levenberg-Marquardt on the signal from the start `p` (DTITensorFitNlls.cxx). Uses the
+/// volumes with w > 0 (finite signals). False when no step could be evaluated (p unchanged).
+bool RefineNonLinear(const SchemeData& data, Fitter::Workspace& ws, int maxIterations,
+  Vector7& p);
+
+/// exp(row . p) for every kept volume into ws.f; false when one overflows or is not finite.
+bool ModelSignals(const SchemeData& data, const Vector7& p, Fitter::Workspace& ws);
+} // namespace fit
+} // namespace dti
