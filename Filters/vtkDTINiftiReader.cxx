@@ -22,7 +22,10 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <new>
 #include <sstream>
@@ -184,6 +187,128 @@ void AddFieldData(vtkFieldData* fd, const Plan& plan, bool ras)
 }
 } // namespace
 
+namespace
+{
+// The numbers of an FSL text file, row by row; false with `error` for a token that is not a
+// finite number or a file that cannot be opened.
+bool ReadFslRows(const char* path, std::vector<std::vector<double>>& rows, std::string& error)
+{
+  std::ifstream in(path);
+  if (!in)
+  {
+    error = std::string("cannot open '") + path + "'";
+    return false;
+  }
+  std::string line;
+  while (std::getline(in, line))
+  {
+    std::istringstream words(line);
+    std::vector<double> row;
+    std::string word;
+    while (words >> word)
+    {
+      char* end = nullptr;
+      const double value = std::strtod(word.c_str(), &end);
+      if (end == word.c_str() || *end != '\0' || !std::isfinite(value))
+      {
+        error = std::string("'") + path + "' has '" + word + "' in row " +
+          std::to_string(rows.size() + 1) + ", expected finite numbers";
+        return false;
+      }
+      row.push_back(value);
+    }
+    if (!row.empty())
+      rows.push_back(row);
+  }
+  return true;
+}
+
+// b-values and directions (FSL frame) of `volumes` volumes; false with `error`.
+bool ReadFslScheme(const char* bvalPath, const char* bvecPath, int volumes,
+  std::vector<double>& b, std::vector<Eigen::Vector3d>& g, std::string& error)
+{
+  std::vector<std::vector<double>> bRows, gRows;
+  if (!ReadFslRows(bvalPath, bRows, error) || !ReadFslRows(bvecPath, gRows, error))
+    return false;
+  for (const auto& row : bRows)
+    b.insert(b.end(), row.begin(), row.end());
+  const std::size_t n = static_cast<std::size_t>(volumes);
+  const bool threeRows = gRows.size() == 3 && gRows[0].size() == n && gRows[1].size() == n &&
+    gRows[2].size() == n;
+  const bool oneRowEach = gRows.size() == n &&
+    std::all_of(gRows.begin(), gRows.end(), [](const std::vector<double>& r) { return r.size() == 3; });
+  if (b.size() != n || (!threeRows && !oneRowEach))
+  {
+    error = "'" + std::string(bvalPath) + "' has " + std::to_string(b.size()) +
+      " b-values and '" + bvecPath + "' " + std::to_string(gRows.size()) +
+      " rows for a file of " + std::to_string(volumes) + " volumes: expected " +
+      std::to_string(volumes) + " b-values and 3 rows of " + std::to_string(volumes) +
+      " values (or " + std::to_string(volumes) + " rows of 3)";
+    return false;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    g.push_back(threeRows ? Eigen::Vector3d(gRows[0][i], gRows[1][i], gRows[2][i])
+                          : Eigen::Vector3d(gRows[i][0], gRows[i][1], gRows[i][2]));
+  return true;
+}
+} // namespace
+
+int vtkDTINiftiReader::EffectiveLayout() const
+{
+  const bool dwi = this->BValuesFile && *this->BValuesFile;
+  return dwi && this->TensorLayout == 0 ? static_cast<int>(nii::Layout::NotTensor)
+                                        : this->TensorLayout;
+}
+
+bool vtkDTINiftiReader::AddGradientScheme(const Plan& plan, int volumes, vtkImageData* image)
+{
+  const bool bval = this->BValuesFile && *this->BValuesFile;
+  const bool bvec = this->BVectorsFile && *this->BVectorsFile;
+  if (!bval && !bvec)
+    return true;
+  std::string error;
+  std::vector<double> b;
+  std::vector<Eigen::Vector3d> g;
+  if (bval != bvec)
+    error = std::string("only ") + (bval ? "BValuesFile" : "BVectorsFile") +
+      " is set, expected both FSL files (.bval and .bvec) or neither";
+  else if (plan.IsTensor())
+    error = "it is read as a tensor file (Tensor Layout), expected a DWI series with "
+            "BValuesFile and BVectorsFile (set Tensor Layout to Auto or Not A Tensor)";
+  else
+    ReadFslScheme(this->BValuesFile, this->BVectorsFile, volumes, b, g, error);
+  if (!error.empty())
+  {
+    vtkErrorMacro("Cannot read the gradients of the NIfTI file '" << this->FileName << "': "
+                                                                  << error << ".");
+    this->SetErrorCode(vtkErrorCode::FileFormatError);
+    return false;
+  }
+  // FSL's frame into the output's axes, as for tensors (DTINiftiTensors.h): Q = R F into world,
+  // then R^T for Voxel Space output.
+  const Eigen::Matrix3d a = plan.matrix.topLeftCorner<3, 3>();
+  Eigen::Matrix3d q = nii::FrameToWorld(nii::Frame::FslVoxel, a);
+  if (this->OutputSpace != RAS)
+    q = nii::PolarRotation(a).transpose() * q;
+  vtkNew<vtkDoubleArray> bValues, gradients, nominal;
+  bValues->SetName("DWIBValues");
+  gradients->SetName("DWIGradients");
+  gradients->SetNumberOfComponents(3);
+  nominal->SetName("DWIBValue");
+  for (std::size_t i = 0; i < b.size(); ++i)
+  {
+    const Eigen::Vector3d out = q * g[i];
+    bValues->InsertNextValue(b[i]);
+    gradients->InsertNextTuple3(out[0], out[1], out[2]);
+  }
+  nominal->InsertNextValue(*std::max_element(b.begin(), b.end()));
+  vtkFieldData* fd = image->GetFieldData();
+  fd->AddArray(nominal);
+  fd->AddArray(bValues);
+  fd->AddArray(gradients);
+  return true;
+}
+
 vtkDTINiftiReader::vtkDTINiftiReader()
 {
   this->SetNumberOfInputPorts(0);
@@ -192,6 +317,8 @@ vtkDTINiftiReader::vtkDTINiftiReader()
 vtkDTINiftiReader::~vtkDTINiftiReader()
 {
   this->SetFileName(nullptr);
+  this->SetBValuesFile(nullptr);
+  this->SetBVectorsFile(nullptr);
 }
 
 int vtkDTINiftiReader::CanReadFile(const char* name)
@@ -250,8 +377,8 @@ int vtkDTINiftiReader::RequestInformation(
   }
   Plan plan;
   std::string error;
-  if (!MakePlan(this->FileName, this->TensorLayout, this->TensorFrame, this->OutputSpace == RAS,
-        plan, error))
+  if (!MakePlan(this->FileName, this->EffectiveLayout(), this->TensorFrame,
+        this->OutputSpace == RAS, plan, error))
   {
     vtkErrorMacro("Cannot read the NIfTI file '" << this->FileName << "': " << error << ".");
     this->SetErrorCode(vtkErrorCode::FileFormatError);
@@ -385,7 +512,7 @@ int vtkDTINiftiReader::RequestData(
   std::string error;
   nii::Image file;
   std::unique_ptr<nii::Image> v[3], l[3];
-  if (!MakePlan(name, this->TensorLayout, this->TensorFrame, ras, plan, error))
+  if (!MakePlan(name, this->EffectiveLayout(), this->TensorFrame, ras, plan, error))
   {
     vtkErrorMacro("Cannot read the NIfTI file '" << name << "': " << error << ".");
     this->SetErrorCode(vtkErrorCode::FileFormatError);
@@ -416,6 +543,11 @@ int vtkDTINiftiReader::RequestData(
     return 1; // aborted by the user: an empty output, no error
   }
   AddFieldData(image->GetFieldData(), plan, ras);
+  if (!this->AddGradientScheme(plan, static_cast<int>(plan.perVoxel), image))
+  {
+    this->DataFailedAt = this->GetMTime();
+    return 1;
+  }
   output->ShallowCopy(image);
   this->UpdateProgress(1.0);
   return 1;
@@ -425,6 +557,9 @@ void vtkDTINiftiReader::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "BValuesFile: " << (this->BValuesFile ? this->BValuesFile : "(none)") << "\n";
+  os << indent << "BVectorsFile: " << (this->BVectorsFile ? this->BVectorsFile : "(none)")
+     << "\n";
   os << indent << "OutputSpace: " << (this->OutputSpace == RAS ? "RAS" : "voxel space") << "\n";
   os << indent << "NonFiniteSamples: " << this->NonFiniteSamples << "\n";
   os << indent << "TensorLayout: " << this->TensorLayout << "\n";

@@ -114,6 +114,20 @@ public:
   vtkGetMacro(TensorFrame, int);
   ///@}
 
+  ///@{
+  /// FSL's gradient files of a DWI series (dcm2niix, mrconvert -export_grad_fsl): BValuesFile
+  /// (.bval, one b-value per volume, s/mm^2) and BVectorsFile (.bvec, three rows of one value
+  /// per volume, or one row of three per volume), in FSL's frame (voxel axes, x negated when
+  /// det > 0). Both or neither; with them the reader reads the file as a DWI series (Tensor
+  /// Layout Auto becomes Not A Tensor) and adds the field arrays "DWIBValues" and
+  /// "DWIGradients" (rotated into the output's axes: world RAS, or voxel axes for Voxel
+  /// Space), the names the DTI Nrrd Reader uses, for DTI Tensor Estimation. Default none.
+  vtkSetFilePathMacro(BValuesFile);
+  vtkGetFilePathMacro(BValuesFile);
+  vtkSetFilePathMacro(BVectorsFile);
+  vtkGetFilePathMacro(BVectorsFile);
+  ///@}
+
   /// What the last RequestInformation decided: the layout, frame and matrix source, and why
   /// (for the panel's information property).
   const char* GetLayoutInformation() { return this->LayoutInformation.c_str(); }
@@ -127,6 +141,13 @@ protected:
 
   /// Checks the properties; false after a vtkErrorMacro.
   bool CheckRequest();
+
+  /// The layout asked of the file: TensorLayout, except Auto with gradient files (a DWI).
+  int EffectiveLayout() const;
+
+  /// Reads BValuesFile and BVectorsFile for the `volumes` volumes of the file and adds them
+  /// to `image`'s field data in the output's axes; false after a vtkErrorMacro.
+  bool AddGradientScheme(const vtkDTINiftiReaderPlan& plan, int volumes, vtkImageData* image);
 
   /// Reads the values of the file (or of the dtifit set) after checking the memory budget;
   /// false after a vtkErrorMacro and an error code.
@@ -144,6 +165,8 @@ protected:
     const std::unique_ptr<dti::nifti::Image> (&l)[3], vtkImageData* image, bool& completed);
 
   char* FileName = nullptr;
+  char* BValuesFile = nullptr;
+  char* BVectorsFile = nullptr;
   int OutputSpace = RAS;
   int NonFiniteSamples = REJECT_FILE;
   int TensorLayout = 0;

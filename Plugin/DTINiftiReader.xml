@@ -67,6 +67,28 @@
           Voxel for the triangles and the eigen set).
         </Documentation>
       </IntVectorProperty>
+      <!-- No FileListDomain on the gradient files: a second file property makes ParaView's
+           file-name logic (OpenDataFile, state files) lose FileName (TestNiftiTensors). -->
+      <StringVectorProperty name="BValuesFile" label="B Values File" command="SetBValuesFile"
+        number_of_elements="1" default_values="" animateable="0">
+        <Documentation>
+          FSL's .bval file of a DWI series (as dcm2niix and mrconvert -export_grad_fsl write
+          it): one b-value (s/mm^2) per volume. Set it with B Vectors File; the file is then
+          read as a DWI series (Tensor Layout Auto reads every volume as a component of
+          "ImageScalars") and the field arrays "DWIBValues" and "DWIGradients" give DTI Tensor
+          Estimation its gradient scheme. Empty: no gradients.
+        </Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="BVectorsFile" label="B Vectors File"
+        command="SetBVectorsFile" number_of_elements="1" default_values="" animateable="0">
+        <Documentation>
+          FSL's .bvec file: three rows of one value per volume (or one row of three per
+          volume), in FSL's frame (the image's voxel axes, x negated when the determinant of
+          the voxel-to-world matrix is positive). The reader rotates them into the output's
+          axes (world RAS, or the voxel axes for Voxel Space) by the same rule as FSL-frame
+          tensors: "DWIGradients". A count that differs from the file's volumes is an error.
+        </Documentation>
+      </StringVectorProperty>
       <StringVectorProperty name="LayoutInformation" label="Layout Information"
         command="GetLayoutInformation" information_only="1" panel_visibility="default">
         <Documentation>
