@@ -3,7 +3,8 @@
 // Log-linear model: ln S_i = row_i . p with row_i = (-b gx^2, -b gy^2, -b gz^2, -2b gx gy,
 // -2b gx gz, -2b gy gz, 1) (tensor columns divided by bScale, see DTITensorFitData.h). OLS on a
 // voxel whose signals are all usable is one product with the pseudo-inverse computed here;
-// WLS/IWLS (and OLS on a voxel with unusable signals) solve the 7x7 normal equations by LDLT.
+// WLS/IWLS (and OLS on a voxel with unusable signals) solve the 7x7 normal equations by
+// Cholesky, built as one product with the precomputed outer products row_i row_i^T.
 #include "DTITensorFit.h"
 
 #include "DTITensorFitData.h"
@@ -25,7 +26,7 @@ namespace fit
 namespace
 {
 // Relative singular value (of the scaled design) below which a scheme does not determine the
-// tensor, and relative LDLT pivot below which one voxel's usable volumes do not.
+// tensor, and relative Cholesky pivot below which one voxel's usable volumes do not.
 constexpr double kRankTolerance = 1e-10;
 constexpr double kPivotTolerance = 1e-13;
 
@@ -70,51 +71,20 @@ bool CheckOptions(const Options& o, std::string& error)
   return error.empty();
 }
 
-// Sum of w_i row_i row_i^T and w_i y_i row_i over the volumes with w_i > 0, solved by LDLT.
-bool SolveWeighted(const SchemeData& data, const Fitter::Workspace& ws, Vector7& p)
-{
-  Matrix7 a = Matrix7::Zero();
-  Vector7 rhs = Vector7::Zero();
-  int used = 0;
-  const std::size_t n = data.kept.size();
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const double w = ws.w[i];
-    if (!(w > 0))
-      continue;
-    ++used;
-    const Eigen::Map<const Vector7> row(&data.rows[8 * i]);
-    a.selfadjointView<Eigen::Lower>().rankUpdate(row, w);
-    rhs += (w * ws.y[i]) * row;
-  }
-  if (used < 7)
-    return false;
-  const Eigen::LDLT<Matrix7, Eigen::Lower> ldlt(a);
-  const auto pivots = ldlt.vectorD();
-  if (ldlt.info() != Eigen::Success || !(pivots.minCoeff() > kPivotTolerance * pivots.maxCoeff()))
-    return false;
-  p = ldlt.solve(rhs);
-  return p.allFinite();
-}
-
-// Weights S_fit^2 from the fit p over the volumes that `usable` kept (ws.w > 0 on entry),
-// divided by the largest so that none overflows; false if the previous fit was not finite.
+// Weights S_fit^2 from the fit p over the usable volumes (0 elsewhere), divided by the
+// largest so that none overflows; false if the fit is not finite.
 bool Reweight(const SchemeData& data, const Vector7& p, Fitter::Workspace& ws)
 {
-  const std::size_t n = data.kept.size();
-  double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    if (!(ws.w[i] > 0))
-      continue;
-    ws.f[i] = Eigen::Map<const Vector7>(&data.rows[8 * i]).dot(p); // ln S_fit
-    top = std::max(top, ws.f[i]);
-  }
+  Eigen::Matrix<double, 8, 1> p8;
+  p8 << p, 0;
+  auto logFit = Values(ws.f);
+  logFit.noalias() = Rows(data).transpose() * p8;
+  const auto ok = Values(ws.ok).array();
+  const double top = (ok > 0).select(logFit.array(), -HUGE_VAL).maxCoeff();
   if (!std::isfinite(top))
     return false;
-  for (std::size_t i = 0; i < n; ++i)
-    if (ws.w[i] > 0)
-      ws.w[i] = std::max(std::exp(2 * (ws.f[i] - top)), std::numeric_limits<double>::min());
+  Values(ws.w).array() =
+    ok * (2 * (logFit.array() - top)).exp().max(std::numeric_limits<double>::min());
   return true;
 }
 
@@ -238,12 +208,18 @@ bool Fitter::Prepare(const Scheme& scheme, const Options& options, std::string& 
     svd.matrixV() * sv.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
   data->rows.assign(8 * n, 0.0);
   data->pinv.assign(8 * n, 0.0);
+  data->outer.assign(28 * n, 0.0);
   for (std::size_t i = 0; i < n; ++i)
+  {
     for (int k = 0; k < 7; ++k)
     {
       data->rows[8 * i + k] = design(i, k);
       data->pinv[8 * i + k] = pinv(k, i);
     }
+    for (int c = 0, e = 0; c < 7; ++c)
+      for (int r = c; r < 7; ++r)
+        data->outer[28 * i + e++] = design(i, r) * design(i, c);
+  }
   this->D = data;
   this->Volumes = static_cast<int>(count);
   return true;
@@ -267,30 +243,33 @@ void Fitter::Fit(const double* signals, Workspace& ws, Result& out) const
   const Data& data = *this->D;
   const std::size_t n = data.kept.size();
   ws.Size(n);
-  // The log fit uses the volumes with a positive, finite signal (log of 0 is -inf, and a
-  // negative signal, e.g. after background subtraction, has no log); S > S0 is fine.
-  std::size_t usable = 0;
   for (std::size_t i = 0; i < n; ++i)
-  {
-    const double s = signals[data.kept[i]];
-    ws.s[i] = s;
-    const bool ok = s > 0 && s <= std::numeric_limits<double>::max();
-    ws.w[i] = ok ? 1.0 : 0.0;
-    ws.y[i] = ok ? std::log(s) : 0.0;
-    usable += ok ? 1 : 0;
-  }
+    ws.s[i] = signals[data.kept[i]];
+  // The log fit uses the volumes with a positive, finite signal (log of 0 is -inf, and a
+  // negative signal, e.g. after background subtraction, has no log); S > S0 is fine. Eigen's
+  // vectorized log (1 ulp) is most of OLS's time.
+  const auto s = Values(ws.s).array();
+  auto ok = Values(ws.ok).array();
+  ok = (s > 0 && s <= std::numeric_limits<double>::max()).cast<double>();
+  Values(ws.y).array() = (ok > 0).select(s.max(std::numeric_limits<double>::min()).log(), 0.0);
+  const std::size_t usable = static_cast<std::size_t>(ok.sum());
   if (usable < 7)
     return;
   Vector7 p = Vector7::Zero();
   if (usable == n)
   {
-    Eigen::Matrix<double, 8, 1> acc = Eigen::Matrix<double, 8, 1>::Zero();
-    for (std::size_t i = 0; i < n; ++i)
-      acc += ws.y[i] * Eigen::Map<const Eigen::Matrix<double, 8, 1>>(&data.pinv[8 * i]);
-    p = acc.head<7>();
+    const Eigen::Map<const Eigen::Matrix<double, 8, Eigen::Dynamic>> pinv(
+      data.pinv.data(), 8, static_cast<Eigen::Index>(n));
+    Eigen::Matrix<double, 8, 1> p8;
+    p8.noalias() = pinv * Values(ws.y);
+    p = p8.head<7>();
   }
-  else if (!SolveWeighted(data, ws, p))
-    return;
+  else
+  {
+    Values(ws.t).array() = ok * Values(ws.y).array();
+    if (!SolveNormal(data, ws.ok.data(), ws.t.data(), p))
+      return;
+  }
   const Method method = data.options.method;
   const int reweightings = method == Method::OLS ? 0
     : method == Method::IWLS                     ? data.options.iterations
@@ -298,52 +277,67 @@ void Fitter::Fit(const double* signals, Workspace& ws, Result& out) const
   for (int r = 0; r < reweightings; ++r)
   {
     Vector7 next;
-    if (!Reweight(data, p, ws) || !SolveWeighted(data, ws, next))
+    if (!Reweight(data, p, ws))
+      return;
+    Values(ws.t).array() = Values(ws.w).array() * Values(ws.y).array();
+    if (!SolveNormal(data, ws.w.data(), ws.t.data(), next))
       return;
     p = next;
   }
+  // NLLS: the same volumes as the log fit (a zero or negative value in a DWI is a dropout or a
+  // clipped background, not a measurement to pull the fit towards), unit weights on S.
   if (method == Method::NLLS)
-  {
-    // The same volumes as the log fit: a zero or negative value in a DWI is a dropout or a
-    // clipped background, not a measurement to pull the fit towards (unit weights on S).
-    for (std::size_t i = 0; i < n; ++i)
-      ws.w[i] = ws.s[i] > 0 && ws.s[i] <= std::numeric_limits<double>::max() ? 1.0 : 0.0;
     RefineNonLinear(data, ws, data.options.nllsIterations, p);
-  }
   if (!p.allFinite() || !ModelSignals(data, p, ws))
     return;
   const double s0 = std::exp(p[6]);
   if (!(s0 > 0) || !std::isfinite(s0))
     return;
-  double sum = 0;
-  int fitted = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (ws.w[i] > 0)
-    {
-      const double e = ws.f[i] - ws.s[i];
-      sum += e * e;
-      ++fitted;
-    }
+  const double sum = (ok > 0).select((Values(ws.f).array() - s).square(), 0.0).sum();
   const double k = 1.0 / data.bScale;
   Tensor d;
   d << p[0] * k, p[3] * k, p[4] * k, p[3] * k, p[1] * k, p[5] * k, p[4] * k, p[5] * k, p[2] * k;
   out.d = d;
   out.s0 = s0;
-  out.residual = std::sqrt(sum / std::max(fitted, 1)) / s0;
+  out.residual = std::sqrt(sum / static_cast<double>(usable)) / s0;
   out.status = PositiveSemiDefinite(d) ? Status::Ok : Status::NonPositiveDefinite;
 }
 
 bool ModelSignals(const SchemeData& data, const Vector7& p, Fitter::Workspace& ws)
 {
-  const std::size_t n = data.kept.size();
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const double e = Eigen::Map<const Vector7>(&data.rows[8 * i]).dot(p);
-    if (!(e < 700)) // exp(709) overflows; NaN fails too
-      return false;
-    ws.f[i] = std::exp(e);
-  }
+  Eigen::Matrix<double, 8, 1> p8;
+  p8 << p, 0;
+  auto f = Values(ws.f);
+  f.noalias() = Rows(data).transpose() * p8;
+  if (!(f.maxCoeff() < 700)) // exp(709) overflows; NaN fails too
+    return false;
+  f.array() = f.array().exp();
   return true;
+}
+
+bool SolveNormal(const SchemeData& data, const double* c, const double* r, Vector7& p)
+{
+  const Eigen::Index n = static_cast<Eigen::Index>(data.kept.size());
+  const Eigen::Map<const Eigen::Matrix<double, 28, Eigen::Dynamic>> outer(
+    data.outer.data(), 28, n);
+  const Eigen::Map<const Eigen::VectorXd> cv(c, n), rv(r, n);
+  Eigen::Matrix<double, 28, 1> packed;
+  packed.noalias() = outer * cv;
+  Eigen::Matrix<double, 8, 1> rhs;
+  rhs.noalias() = Rows(data) * rv;
+  Matrix7 a;
+  for (int col = 0, e = 0; col < 7; ++col)
+    for (int row = col; row < 7; ++row)
+      a(row, col) = packed[e++];
+  const double largest = a.diagonal().maxCoeff();
+  const Eigen::LLT<Matrix7, Eigen::Lower> llt(a);
+  if (llt.info() != Eigen::Success || !(largest > 0))
+    return false;
+  const auto l = llt.matrixLLT().diagonal();
+  if (!(l.cwiseAbs2().minCoeff() > kPivotTolerance * largest))
+    return false;
+  p = llt.solve(rhs.head<7>());
+  return p.allFinite();
 }
 
 std::string Fitter::DescribeScheme() const

@@ -26,6 +26,7 @@ struct SchemeData
   std::vector<int> kept;      ///< indices of the volumes fitted (b0 and b <= maximumB)
   std::vector<double> rows;   ///< kept.size() x 8: the scaled design row, padded with 0
   std::vector<double> pinv;   ///< kept.size() x 8: column i of the pseudo-inverse, padded
+  std::vector<double> outer;  ///< kept.size() x 28: row_i row_i^T, lower triangle by columns
   double bScale = 1.0;        ///< largest kept b (after |g|^2 scaling), s/mm^2
   int volumeCount = 0;        ///< volumes of the scheme (signals per voxel)
   int b0Count = 0;
@@ -45,15 +46,15 @@ struct Fitter::Workspace
   std::vector<double> y;       ///< log signal (or signal for NLLS), per kept volume
   std::vector<double> s;       ///< the signal, per kept volume
   std::vector<double> w;       ///< weight per kept volume, 0 = not used
-  std::vector<double> f;       ///< model signal, per kept volume
+  std::vector<double> f;       ///< model signal (or its log), per kept volume
+  std::vector<double> ok;      ///< 1 where the signal is usable (> 0, finite), else 0
+  std::vector<double> t;       ///< scratch, per kept volume
   void Size(std::size_t n)
   {
     if (y.size() != n)
     {
-      y.assign(n, 0.0);
-      s.assign(n, 0.0);
-      w.assign(n, 0.0);
-      f.assign(n, 0.0);
+      for (std::vector<double>* v : { &y, &s, &w, &f, &ok, &t })
+        v->assign(n, 0.0);
     }
   }
 };
@@ -65,5 +66,20 @@ bool RefineNonLinear(const SchemeData& data, Fitter::Workspace& ws, int maxItera
 
 /// exp(row . p) for every kept volume into ws.f; false when one overflows or is not finite.
 bool ModelSignals(const SchemeData& data, const Vector7& p, Fitter::Workspace& ws);
+
+/// Solves sum_i c_i row_i row_i^T p = sum_i r_i row_i (c = coefficients, r = right-hand
+/// weights, n values each) by Cholesky; false when the kept rows with c > 0 leave the system
+/// singular (relative pivot below 1e-13) or the result is not finite. No allocation.
+bool SolveNormal(const SchemeData& data, const double* c, const double* r, Vector7& p);
+
+/// Views of the precomputed columns (volume i = column i).
+inline Eigen::Map<const Eigen::Matrix<double, 8, Eigen::Dynamic>> Rows(const SchemeData& d)
+{
+  return { d.rows.data(), 8, static_cast<Eigen::Index>(d.kept.size()) };
+}
+inline Eigen::Map<Eigen::VectorXd> Values(std::vector<double>& v)
+{
+  return { v.data(), static_cast<Eigen::Index>(v.size()) };
+}
 } // namespace fit
 } // namespace dti

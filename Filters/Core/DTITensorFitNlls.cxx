@@ -14,46 +14,43 @@ namespace fit
 {
 namespace
 {
-// Sum of squared residuals over the volumes with w > 0, from ws.f (the model signals).
-double Cost(const SchemeData& data, const Fitter::Workspace& ws)
+// Sum of squared residuals f - s over the usable volumes (ws.f: the model signals).
+double Cost(Fitter::Workspace& ws)
 {
-  double cost = 0;
-  for (std::size_t i = 0; i < data.kept.size(); ++i)
-    if (ws.w[i] > 0)
-    {
-      const double r = ws.f[i] - ws.s[i];
-      cost += r * r;
-    }
-  return cost;
+  const auto ok = Values(ws.ok).array();
+  return (ok > 0).select((Values(ws.f).array() - Values(ws.s).array()).square(), 0.0).sum();
 }
 
-// J^T J and J^T r of the residuals f_i - s_i, J_i = f_i row_i.
-void Normal(const SchemeData& data, const Fitter::Workspace& ws, Matrix7& jtj, Vector7& jtr)
+// J^T J and J^T r of the residuals r_i = f_i - s_i, J_i = f_i row_i: sum f_i^2 row_i row_i^T
+// is one product with the precomputed outer products.
+void Normal(const SchemeData& data, Fitter::Workspace& ws, Matrix7& jtj, Vector7& jtr)
 {
-  jtj.setZero();
-  jtr.setZero();
-  for (std::size_t i = 0; i < data.kept.size(); ++i)
-  {
-    if (!(ws.w[i] > 0))
-      continue;
-    const Vector7 j = ws.f[i] * Eigen::Map<const Vector7>(&data.rows[8 * i]);
-    jtj.selfadjointView<Eigen::Lower>().rankUpdate(j);
-    jtr += (ws.f[i] - ws.s[i]) * j;
-  }
-  jtj = jtj.selfadjointView<Eigen::Lower>();
+  const Eigen::Index n = static_cast<Eigen::Index>(data.kept.size());
+  const auto ok = Values(ws.ok).array();
+  const auto f = Values(ws.f).array();
+  Values(ws.w).array() = ok * f * f;
+  Values(ws.t).array() = (ok > 0).select(f * (f - Values(ws.s).array()), 0.0);
+  const Eigen::Map<const Eigen::Matrix<double, 28, Eigen::Dynamic>> outer(
+    data.outer.data(), 28, n);
+  Eigen::Matrix<double, 28, 1> packed;
+  packed.noalias() = outer * Values(ws.w);
+  Eigen::Matrix<double, 8, 1> g;
+  g.noalias() = Rows(data) * Values(ws.t);
+  jtr = g.head<7>();
+  for (int col = 0, e = 0; col < 7; ++col)
+    for (int row = col; row < 7; ++row)
+      jtj(row, col) = jtj(col, row) = packed[e++];
 }
 } // namespace
 
-bool RefineNonLinear(
-  const SchemeData& data, Fitter::Workspace& ws, int maxIterations, Vector7& p)
+bool RefineNonLinear(const SchemeData& data, Fitter::Workspace& ws, int maxIterations, Vector7& p)
 {
   if (!ModelSignals(data, p, ws))
     return false;
-  double cost = Cost(data, ws);
-  double scale = 0; // sum of S^2: the size against which a cost is negligible
-  for (std::size_t i = 0; i < data.kept.size(); ++i)
-    if (ws.w[i] > 0)
-      scale += ws.s[i] * ws.s[i];
+  double cost = Cost(ws);
+  const auto ok = Values(ws.ok).array();
+  // Sum of S^2: the size against which a cost is negligible.
+  const double scale = (ok > 0).select(Values(ws.s).array().square(), 0.0).sum();
   Matrix7 jtj;
   Vector7 jtr;
   Normal(data, ws, jtj, jtr);
@@ -69,7 +66,7 @@ bool RefineNonLinear(
     const Vector7 trial = p + step;
     double trialCost = std::numeric_limits<double>::infinity();
     if (step.allFinite() && ModelSignals(data, trial, ws))
-      trialCost = Cost(data, ws);
+      trialCost = Cost(ws);
     if (trialCost < cost)
     {
       const bool converged = cost - trialCost <= 1e-12 * cost ||
