@@ -329,15 +329,7 @@ bool SolveNormal(const SchemeData& data, const double* c, const double* r, Vecto
   for (int col = 0, e = 0; col < 7; ++col)
     for (int row = col; row < 7; ++row)
       a(row, col) = packed[e++];
-  const double largest = a.diagonal().maxCoeff();
-  const Eigen::LLT<Matrix7, Eigen::Lower> llt(a);
-  if (llt.info() != Eigen::Success || !(largest > 0))
-    return false;
-  const auto l = llt.matrixLLT().diagonal();
-  if (!(l.cwiseAbs2().minCoeff() > kPivotTolerance * largest))
-    return false;
-  p = llt.solve(rhs.head<7>());
-  return p.allFinite();
+  return SolveCholesky(a, rhs.head<7>(), kPivotTolerance, p);
 }
 
 std::string Fitter::DescribeScheme() const

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <vector>
 
 namespace dti
@@ -71,6 +72,51 @@ bool ModelSignals(const SchemeData& data, const Vector7& p, Fitter::Workspace& w
 /// weights, n values each) by Cholesky; false when the kept rows with c > 0 leave the system
 /// singular (relative pivot below 1e-13) or the result is not finite. No allocation.
 bool SolveNormal(const SchemeData& data, const double* c, const double* r, Vector7& p);
+
+/// Solves a x = b for the symmetric a (lower triangle read) by Cholesky, written out for 7x7
+/// (Eigen's general unblocked LLT was a fifth of WLS's time); false when a pivot is at or below
+/// `tolerance` times the largest diagonal entry (singular, or not positive definite).
+inline bool SolveCholesky(const Matrix7& a, const Vector7& b, double tolerance, Vector7& x)
+{
+  const double largest = a.diagonal().maxCoeff();
+  if (!(largest > 0))
+    return false;
+  double l[7][7];
+  double inverse[7];
+  for (int j = 0; j < 7; ++j)
+  {
+    double d = a(j, j);
+    for (int k = 0; k < j; ++k)
+      d -= l[j][k] * l[j][k];
+    if (!(d > tolerance * largest))
+      return false;
+    l[j][j] = std::sqrt(d);
+    inverse[j] = 1 / l[j][j];
+    for (int i = j + 1; i < 7; ++i)
+    {
+      double v = a(i, j);
+      for (int k = 0; k < j; ++k)
+        v -= l[i][k] * l[j][k];
+      l[i][j] = v * inverse[j];
+    }
+  }
+  double y[7];
+  for (int i = 0; i < 7; ++i)
+  {
+    double v = b[i];
+    for (int k = 0; k < i; ++k)
+      v -= l[i][k] * y[k];
+    y[i] = v * inverse[i];
+  }
+  for (int i = 6; i >= 0; --i)
+  {
+    double v = y[i];
+    for (int k = i + 1; k < 7; ++k)
+      v -= l[k][i] * x[k];
+    x[i] = v * inverse[i];
+  }
+  return x.allFinite();
+}
 
 /// Views of the precomputed columns (volume i = column i).
 inline Eigen::Map<const Eigen::Matrix<double, 8, Eigen::Dynamic>> Rows(const SchemeData& d)

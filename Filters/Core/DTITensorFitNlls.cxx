@@ -3,8 +3,6 @@
 // (ln S0 and the scaled D), started from the WLS fit, so that the model stays positive.
 #include "DTITensorFitData.h"
 
-#include <Eigen/Cholesky>
-
 #include <cmath>
 #include <limits>
 
@@ -62,10 +60,11 @@ bool RefineNonLinear(const SchemeData& data, Fitter::Workspace& ws, int maxItera
       break;
     Matrix7 a = jtj;
     a.diagonal() += mu * jtj.diagonal().cwiseMax(1e-300);
-    const Vector7 step = -Eigen::LDLT<Matrix7>(a).solve(jtr);
+    Vector7 step;
+    const bool solved = SolveCholesky(a, -jtr, 1e-300, step);
     const Vector7 trial = p + step;
     double trialCost = std::numeric_limits<double>::infinity();
-    if (step.allFinite() && ModelSignals(data, trial, ws))
+    if (solved && ModelSignals(data, trial, ws))
       trialCost = Cost(ws);
     if (trialCost < cost)
     {
