@@ -240,13 +240,41 @@ def condition(args, b, ndir, snr, rng):
     print("| method | FA err mean | FA err p95 | MD rel err mean | MD p95 | e1 deg mean | "
           "e1 deg p95 | voxels/s (2 thr) | voxels/s (1 thr) | failed |")
     print("|---|---|---|---|---|---|---|---|---|---|")
+    summary = {}
     for k, t, rate2, rate1, failed in rows:
         e = errors(t, d, cl)
-        print("| %s | %.4f | %.4f | %.4f | %.4f | %.2f | %.2f | %.3g | %s | %s |" % (
+        summary[k] = (e, rate2)
+        print("| %s | %.3g | %.3g | %.3g | %.3g | %.3g | %.3g | %.3g | %s | %s |" % (
             (k,) + e + (rate2, "%.3g" % rate1 if rate1 else "", "" if failed is None else failed)))
+    GOALS.append((name, summary))
     for k, why in failures:
         print("| %s | failed: %s |||||||||" % (k, why.replace("|", "/")))
     sys.stdout.flush()
+
+
+GOALS = []
+SAME = {"OLS": ("MRtrix3 OLS", "Teem OLS", "DIPY OLS"), "WLS": ("MRtrix3 WLS", "Teem WLS", "DIPY WLS"),
+        "IWLS": ("MRtrix3 IWLS",), "NLLS": ("DIPY NLLS", "Teem NLLS")}
+
+
+def goal_table():
+    """Ours against the peers' same method: the ratio of our mean error to the best peer's (FA,
+    MD, e1; <= 1 is at least as accurate) and our 2-thread rate over the fastest peer's."""
+    print("\n### Goal check: our mean error / best peer's, our rate / fastest peer's\n")
+    print("| condition | method | FA | MD | e1 | speed |\n|---|---|---|---|---|---|")
+    for name, summary in GOALS:
+        for method, peers_ in SAME.items():
+            have = [summary[p] for p in peers_ if p in summary]
+            if not have:
+                continue
+            ours_e, ours_rate = summary["ours " + method]
+            ratio = []
+            for k, floor in ((0, 1e-9), (2, 1e-9), (4, 1e-6)):  # rounding level: FA, MD, deg
+                best = min(h[0][k] for h in have)
+                ratio.append("%.3f" % (ours_e[k] / best) if max(best, ours_e[k]) > floor else
+                             "both < %g" % floor)
+            print("| %s | %s | %s | %s | %s | %.2fx |" % ((name, method) + tuple(ratio) + (
+                ours_rate / max(h[1] for h in have),)))
 
 
 def main():
@@ -271,6 +299,7 @@ def main():
                 key = "b%d-%d-snr%s" % (b, ndir, "inf" if not np.isfinite(snr) else "%d" % snr)
                 if not only or key in only:
                     condition(args, b, ndir, snr, rng)
+    goal_table()
 
 
 if __name__ == "__main__":
