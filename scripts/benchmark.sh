@@ -46,7 +46,7 @@ case "$which" in
     for workload in "" "--step 1.0" "--fibers helix --dump $fibers"; do
       for threads in 2 1; do
         # shellcheck disable=SC2086 # the workload is several arguments
-        VTK_SMP_BACKEND_IN_USE=STDThread pvpython "$DTI_ROOT/Testing/Python/BenchSpiralCurl.py" \
+        VTK_SMP_BACKEND_IN_USE=STDThread pvpython "$DTI_ROOT/Testing/Benchmarks/spiral_curl_filter.py" \
           --plugin "$(dti_plugin)" --threads "$threads" $workload "$@"
       done
     done

@@ -4,7 +4,7 @@
 //   BenchSpiralCurl [threads=2] [repetitions=7] [only workloads whose name contains this]
 //   [fibers file]
 // The fibers file adds the workload "fibers from file": fibers that
-// `pvpython Testing/Python/BenchSpiralCurl.py --fibers helix --dump FILE` wrote (those DTI Fiber
+// `pvpython Testing/Benchmarks/spiral_curl_filter.py --fibers helix --dump FILE` wrote (those DTI Fiber
 // Tracking makes through SlicerDMRI's helix: int64 fiber count, int64 point count, int64
 // offsets[fibers + 1], double points[3 n], double tensors[9 n]).
 // Workload: 2000 fibers of 500 vertices (1M curl vertices), steps of 0.3 mm along a random-walk
@@ -101,7 +101,7 @@ Fibers MakeFibers(int count, int length, double step, bool tracked, std::mt19937
   return f;
 }
 
-// Fibers from a file of BenchSpiralCurl.py --dump (see the file comment); empty if unreadable.
+// Fibers from a file of Testing/Benchmarks/spiral_curl_filter.py --dump (see the file comment); empty if unreadable.
 Fibers ReadFibers(const std::string& path)
 {
   Fibers f;

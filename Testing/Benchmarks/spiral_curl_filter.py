@@ -1,6 +1,6 @@
 """Benchmark of the DTI Spiral Curl filter (not a ctest: the name does not start with Test).
 
-    pvpython Testing/Python/BenchSpiralCurl.py --plugin <DTIFibers.so> [--threads 2]
+    pvpython Testing/Benchmarks/spiral_curl_filter.py --plugin <DTIFibers.so> [--threads 2]
         [--repetitions 7] [--tensors tracked|random] [--step 0.3|1.0]
 
 2000 random-walk fibers of 500 vertices (0.3 mm steps; with --step 1.0, 150 vertices whose
@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
+sys.path.insert(0, __file__.rsplit("/", 1)[0] + "/../Python")  # curlfibers.py, the tests' fibers
 import curlfibers  # noqa: E402
 from paraview import servermanager, simple  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkSMPTools  # noqa: E402
