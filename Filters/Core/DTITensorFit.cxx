@@ -30,6 +30,8 @@ namespace
 constexpr double kRankTolerance = 1e-10;
 constexpr double kPivotTolerance = 1e-13;
 
+using Row = Eigen::Matrix<double, 1, 7>;
+
 std::string Number(double v)
 {
   char text[64];
@@ -39,7 +41,7 @@ std::string Number(double v)
 
 // Rank of the six quadratic forms of the directions (the tensor part of the design): the
 // number of independent (non-collinear, non-coplanar-enough) gradient directions it sees.
-int DirectionRank(const std::vector<Eigen::Matrix<double, 1, 7>>& rows)
+int DirectionRank(const std::vector<Row>& rows)
 {
   if (rows.empty())
     return 0;
@@ -97,6 +99,107 @@ bool PositiveSemiDefinite(const Tensor& d)
   return d(0, 0) >= 0 && d(1, 1) >= 0 && d(2, 2) >= 0 && m01 >= 0 && m02 >= 0 && m12 >= 0 &&
     d.determinant() >= 0;
 }
+// The volumes to fit (b0 and b <= maximumB) and their design rows (unscaled), the weighted
+// ones also in `weighted`; b scaled by |g|^2. False with `error` on a NaN b or direction.
+bool KeepVolumes(const Scheme& scheme, SchemeData& data, std::vector<Row>& rows,
+  std::vector<Row>& weighted, std::string& error)
+{
+  const std::size_t count = scheme.bValues.size();
+  for (std::size_t v = 0; v < count; ++v)
+  {
+    double b = scheme.bValues[v];
+    const Vector3 g = scheme.directions[v];
+    if (!std::isfinite(b) || b < 0)
+    {
+      error = "volume " + std::to_string(v) + " has b-value " + Number(b) +
+        " (expected a finite value >= 0 s/mm^2)";
+      return false;
+    }
+    Row row = Row::Zero();
+    row[6] = 1;
+    if (b > data.options.b0Threshold)
+    {
+      if (!g.allFinite())
+      {
+        error = "volume " + std::to_string(v) + " (b = " + Number(b) +
+          ") has a non-finite gradient direction (expected a finite vector)";
+        return false;
+      }
+      // MRtrix3's rule: a gradient of norm |g| means b |g|^2 along g / |g|.
+      const double norm2 = g.squaredNorm();
+      if (std::abs(std::sqrt(norm2) - 1) > 1e-6)
+        data.scaledByNorm = true;
+      b *= norm2;
+      if (b > data.options.b0Threshold)
+      {
+        const Vector3 u = g / std::sqrt(norm2);
+        row << -b * u.x() * u.x(), -b * u.y() * u.y(), -b * u.z() * u.z(),
+          -2 * b * u.x() * u.y(), -2 * b * u.x() * u.z(), -2 * b * u.y() * u.z(), 1;
+      }
+    }
+    const bool isB0 = !(b > data.options.b0Threshold);
+    if (!isB0 && data.options.maximumB > 0 && b > data.options.maximumB)
+    {
+      ++data.leftOut;
+      continue;
+    }
+    data.kept.push_back(static_cast<int>(v));
+    rows.push_back(row);
+    if (isB0)
+      ++data.b0Count;
+    else
+    {
+      ++data.weightedCount;
+      weighted.push_back(row);
+      data.bScale = std::max(data.bScale, b);
+      const double rounded = std::round(b);
+      if (std::find(data.shells.begin(), data.shells.end(), rounded) == data.shells.end())
+        data.shells.push_back(rounded);
+    }
+  }
+  std::sort(data.shells.begin(), data.shells.end());
+  return true;
+}
+
+// The scaled design rows, the pseudo-inverse and the outer products of the rows; false when
+// the rows cannot separate S0 from the mean diffusivity.
+bool Precompute(SchemeData& data, const std::vector<Row>& rows, std::string& error)
+{
+  const std::size_t n = rows.size();
+  Eigen::MatrixXd design(n, 7);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    design.row(i) = rows[i];
+    design.row(i).head<6>() /= data.bScale;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(design, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& sv = svd.singularValues();
+  if (!(sv[6] > kRankTolerance * sv[0]))
+  {
+    error = "the scheme has no b = 0 volume (b <= " + Number(data.options.b0Threshold) +
+      ") and its " + std::to_string(data.weightedCount) +
+      " weighted volumes lie on one shell, so S0 and the mean diffusivity cannot be told apart "
+      "(expected a b = 0 volume or a second shell)";
+    return false;
+  }
+  const Eigen::MatrixXd pinv =
+    svd.matrixV() * sv.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+  data.rows.assign(8 * n, 0.0);
+  data.pinv.assign(8 * n, 0.0);
+  data.outer.assign(28 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (int k = 0; k < 7; ++k)
+    {
+      data.rows[8 * i + k] = design(i, k);
+      data.pinv[8 * i + k] = pinv(k, i);
+    }
+    for (int c = 0, e = 0; c < 7; ++c)
+      for (int r = c; r < 7; ++r)
+        data.outer[28 * i + e++] = design(i, r) * design(i, c);
+  }
+  return true;
+}
 } // namespace
 
 bool Fitter::Prepare(const Scheme& scheme, const Options& options, std::string& error)
@@ -116,60 +219,9 @@ bool Fitter::Prepare(const Scheme& scheme, const Options& options, std::string& 
   auto data = std::make_shared<Data>();
   data->options = options;
   data->volumeCount = static_cast<int>(count);
-  std::vector<Eigen::Matrix<double, 1, 7>> rows, weighted;
-  for (std::size_t v = 0; v < count; ++v)
-  {
-    double b = scheme.bValues[v];
-    const Vector3 g = scheme.directions[v];
-    if (!std::isfinite(b) || b < 0)
-    {
-      error = "volume " + std::to_string(v) + " has b-value " + Number(b) +
-        " (expected a finite value >= 0 s/mm^2)";
-      return false;
-    }
-    Eigen::Matrix<double, 1, 7> row = Eigen::Matrix<double, 1, 7>::Zero();
-    row[6] = 1;
-    if (b > options.b0Threshold)
-    {
-      if (!g.allFinite())
-      {
-        error = "volume " + std::to_string(v) + " (b = " + Number(b) +
-          ") has a non-finite gradient direction (expected a finite vector)";
-        return false;
-      }
-      // MRtrix3's rule: a gradient of norm |g| means b |g|^2 along g / |g|.
-      const double norm2 = g.squaredNorm();
-      if (std::abs(std::sqrt(norm2) - 1) > 1e-6)
-        data->scaledByNorm = true;
-      b *= norm2;
-      if (b > options.b0Threshold)
-      {
-        const Vector3 u = g / std::sqrt(norm2);
-        row << -b * u.x() * u.x(), -b * u.y() * u.y(), -b * u.z() * u.z(),
-          -2 * b * u.x() * u.y(), -2 * b * u.x() * u.z(), -2 * b * u.y() * u.z(), 1;
-      }
-    }
-    const bool isB0 = !(b > options.b0Threshold);
-    if (!isB0 && options.maximumB > 0 && b > options.maximumB)
-    {
-      ++data->leftOut;
-      continue;
-    }
-    data->kept.push_back(static_cast<int>(v));
-    rows.push_back(row);
-    if (isB0)
-      ++data->b0Count;
-    else
-    {
-      ++data->weightedCount;
-      weighted.push_back(row);
-      data->bScale = std::max(data->bScale, b);
-      const double rounded = std::round(b);
-      if (std::find(data->shells.begin(), data->shells.end(), rounded) == data->shells.end())
-        data->shells.push_back(rounded);
-    }
-  }
-  std::sort(data->shells.begin(), data->shells.end());
+  std::vector<Row> rows, weighted;
+  if (!KeepVolumes(scheme, *data, rows, weighted, error))
+    return false;
   const int directionRank = DirectionRank(weighted);
   if (directionRank < 6)
   {
@@ -188,38 +240,8 @@ bool Fitter::Prepare(const Scheme& scheme, const Options& options, std::string& 
       "b = 0 volume and at least 6 weighted ones)";
     return false;
   }
-  Eigen::MatrixXd design(n, 7);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    design.row(i) = rows[i];
-    design.row(i).head<6>() /= data->bScale;
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(design, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const auto& sv = svd.singularValues();
-  if (!(sv[6] > kRankTolerance * sv[0]))
-  {
-    error = "the scheme has no b = 0 volume (b <= " + Number(options.b0Threshold) +
-      ") and its " + std::to_string(data->weightedCount) +
-      " weighted volumes lie on one shell, so S0 and the mean diffusivity cannot be told apart "
-      "(expected a b = 0 volume or a second shell)";
+  if (!Precompute(*data, rows, error))
     return false;
-  }
-  const Eigen::MatrixXd pinv =
-    svd.matrixV() * sv.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
-  data->rows.assign(8 * n, 0.0);
-  data->pinv.assign(8 * n, 0.0);
-  data->outer.assign(28 * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    for (int k = 0; k < 7; ++k)
-    {
-      data->rows[8 * i + k] = design(i, k);
-      data->pinv[8 * i + k] = pinv(k, i);
-    }
-    for (int c = 0, e = 0; c < 7; ++c)
-      for (int r = c; r < 7; ++r)
-        data->outer[28 * i + e++] = design(i, r) * design(i, c);
-  }
   this->D = data;
   this->Volumes = static_cast<int>(count);
   return true;
