@@ -5,6 +5,7 @@ dwi2tensor, Teem tend estim and DIPY 1.6 TensorModel, on the same synthetic DWI.
     /usr/bin/python3 Testing/Benchmarks/tensor_fit.py --build build [--voxels 20000] [--full]
                                                         [--work /tmp/tensor-fit-bench]
                                                         [--only b1000-30-snr20,...]
+    /usr/bin/python3 Testing/Benchmarks/tensor_fit.py --plot table.md plot.png
 
 Data (per condition: b = 1000 or 3000, 30 or 64 directions, Rician SNR inf / 40 / 20 / 10):
 known tensors of random orientation, white-matter-like and crossing-free: mean diffusivity
@@ -277,14 +278,51 @@ def goal_table():
                 ours_rate / max(h[1] for h in have),)))
 
 
+def plot(table, out):
+    """Log-log plot of e1 error (mean, degrees) against voxels/s (2 threads for ours) from
+    the Markdown this script printed (so the plot can be redrawn from the table in docs/)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    conditions, current = {}, None
+    for line in open(table):
+        if line.startswith("### b ="):
+            current = line[4:].strip()
+            conditions[current] = []
+        elif current and line.startswith("| ") and "failed:" not in line:
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            try:
+                conditions[current].append((cells[0], float(cells[5]), float(cells[7])))
+            except (ValueError, IndexError):
+                pass
+    noisy = [c for c in conditions if "SNR 20," in c] or [c for c in conditions if "inf" not in c]
+    fig, axes = plt.subplots(1, len(noisy[:4]), figsize=(4.2 * len(noisy[:4]), 4), squeeze=False)
+    for ax, name in zip(axes[0], noisy[:4]):
+        for method, e1, rate in conditions[name]:
+            ours = method.startswith("ours")
+            ax.loglog(rate, e1, "o" if ours else "s", mfc=None if ours else "none",
+                      color="C%d" % (["OLS", "WLS", "IWLS", "NLLS"].index(method.split()[-1])))
+            ax.annotate(method, (rate, e1), fontsize=6, xytext=(3, 2), textcoords="offset points")
+        ax.set_title(name.split(",")[0] + "," + name.split(",")[1] + "," + name.split(",")[2],
+                     fontsize=8)
+        ax.set_xlabel("voxels / s")
+        ax.set_ylabel("e1 error, mean (degrees)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--plot", nargs=2, metavar=("TABLE_MD", "OUT_PNG"),
+                   help="only draw the error/rate plot from a table this script printed")
     p.add_argument("--build", default="build")
     p.add_argument("--voxels", type=int, default=20000)
     p.add_argument("--full", action="store_true", help="100000 voxels per condition")
     p.add_argument("--work", default="/tmp/tensor-fit-bench")
     p.add_argument("--only", default="", help="comma list like b1000-30-snr20")
     args = p.parse_args()
+    if args.plot:
+        return plot(*args.plot)
     if args.full:
         args.voxels = 100000
     args.voxels = max(2000, args.voxels // 2000 * 2000)
