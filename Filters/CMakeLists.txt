@@ -9,6 +9,7 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTITractogramWriter
     vtkDTINiftiReader
     vtkDTISpiralCurl
+    vtkDTITensorEstimation
   PRIVATE_HEADERS
     vtkDTIParallel.h
     vtkDTIMemoryBudget.h

@@ -1,0 +1,421 @@
+#include "vtkDTITensorEstimation.h"
+
+#include "DTIEigenSystem.h"
+#include "DTIMeasures.h"
+#include "DTITensorFit.h"
+#include "vtkDTIArrayMemory.h"
+#include "vtkDTIMemoryBudget.h"
+#include "vtkDTITensorArrays.h"
+
+#include <vtkDataArray.h>
+#include <vtkDataSet.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkSMPThreadLocal.h>
+#include <vtkSMPTools.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <new>
+#include <type_traits>
+#include <sstream>
+#include <vector>
+
+vtkStandardNewMacro(vtkDTITensorEstimation);
+
+namespace
+{
+namespace fit = dti::fit;
+
+constexpr const char* kBValues = "DWIBValues";     // vtkDTINrrdReader's names
+constexpr const char* kGradients = "DWIGradients"; // (and vtkDTINiftiReader's, with bvals)
+
+// The scheme from the input's field data; false with `error` saying what is missing.
+bool ReadScheme(vtkFieldData* fd, int volumes, fit::Scheme& scheme, std::string& error)
+{
+  vtkDataArray* b = fd ? vtkDataArray::SafeDownCast(fd->GetAbstractArray(kBValues)) : nullptr;
+  vtkDataArray* g = fd ? vtkDataArray::SafeDownCast(fd->GetAbstractArray(kGradients)) : nullptr;
+  if (!b || !g)
+  {
+    error = std::string("the input has no gradient scheme: expected the field arrays '") +
+      kBValues + "' and '" + kGradients + "' (3 components), as the DTI Nrrd Reader writes " +
+      "for a DWI file and the DTI Nifti Reader writes with its BValuesFile and BVectorsFile";
+    return false;
+  }
+  if (b->GetNumberOfComponents() != 1 || g->GetNumberOfComponents() != 3)
+  {
+    error = std::string("'") + kBValues + "' has " + std::to_string(b->GetNumberOfComponents()) +
+      " components and '" + kGradients + "' " + std::to_string(g->GetNumberOfComponents()) +
+      ", expected 1 and 3";
+    return false;
+  }
+  if (b->GetNumberOfTuples() != volumes || g->GetNumberOfTuples() != volumes)
+  {
+    error = "the scheme has " + std::to_string(b->GetNumberOfTuples()) + " b-values and " +
+      std::to_string(g->GetNumberOfTuples()) + " gradients for " + std::to_string(volumes) +
+      " volumes (components of the DWI array), expected one of each per volume";
+    return false;
+  }
+  for (int i = 0; i < volumes; ++i)
+  {
+    scheme.bValues.push_back(b->GetComponent(i, 0));
+    scheme.directions.emplace_back(g->GetComponent(i, 0), g->GetComponent(i, 1),
+      g->GetComponent(i, 2));
+  }
+  return true;
+}
+
+// Raw pointers into the output arrays (null when off).
+struct Outputs
+{
+  double* tensors = nullptr;
+  double* s0 = nullptr;
+  double* residual = nullptr;
+  unsigned char* status = nullptr;
+  double* fa = nullptr;
+  double* md = nullptr;
+};
+
+// Per thread: the core's scratch and one voxel's signals. Deleted by the filter after the run
+// (vtkSMPThreadLocal copies its exemplar, so no owning member here).
+struct Local
+{
+  fit::Fitter::Workspace* workspace = nullptr;
+  std::vector<double> signals;
+  std::array<vtkIdType, 4> counts{ { 0, 0, 0, 0 } }; // per fit::Status
+};
+
+// Fits voxels [begin, end). Each voxel is a pure function of its own signals: deterministic.
+template <typename T>
+struct FitWork
+{
+  const T* Signals;
+  int Volumes;
+  const unsigned char* Mask; // 1 inside, 0 outside; null: no mask array
+  const fit::Fitter& Fitter;
+  std::vector<int> B0Volumes;
+  double S0MaskThreshold;
+  Outputs Out;
+  vtkSMPThreadLocal<Local>& Locals;
+
+  bool MaskedOut(vtkIdType i, const double* s) const
+  {
+    if (this->Mask && this->Mask[i] == 0)
+      return true;
+    if (this->S0MaskThreshold > 0.0 && !this->B0Volumes.empty())
+    {
+      double sum = 0.0;
+      for (int v : this->B0Volumes)
+        sum += s[v];
+      return !(sum / static_cast<double>(this->B0Volumes.size()) > this->S0MaskThreshold);
+    }
+    return false;
+  }
+
+  void Store(vtkIdType i, const fit::Result& r) const
+  {
+    const Outputs& o = this->Out;
+    for (int k = 0; k < 9; ++k)
+      o.tensors[9 * i + k] = r.d(k / 3, k % 3);
+    o.s0[i] = r.s0;
+    o.residual[i] = r.residual;
+    o.status[i] = static_cast<unsigned char>(r.status);
+    if (o.fa || o.md)
+    {
+      const dti::EigenSystem es = dti::ComputeEigenSystem(r.d);
+      const dti::Measures m = dti::ComputeMeasures(es.values);
+      if (o.fa)
+        o.fa[i] = es.Valid() ? m.fa : 0.0;
+      if (o.md)
+        o.md[i] = es.Valid() ? m.md : 0.0;
+    }
+  }
+
+  void operator()(vtkIdType begin, vtkIdType end) const
+  {
+    Local& local = this->Locals.Local();
+    if (!local.workspace)
+      local.workspace = fit::Fitter::NewWorkspace();
+    local.signals.resize(static_cast<std::size_t>(this->Volumes));
+    double* s = local.signals.data();
+    fit::Result result;
+    for (vtkIdType i = begin; i < end; ++i)
+    {
+      const T* in = this->Signals + i * this->Volumes;
+      for (int v = 0; v < this->Volumes; ++v)
+        s[v] = static_cast<double>(in[v]);
+      if (this->MaskedOut(i, s))
+      {
+        result = fit::Result();
+        result.status = fit::Status::Masked;
+      }
+      else
+      {
+        this->Fitter.Fit(s, *local.workspace, result);
+      }
+      ++local.counts[static_cast<int>(result.status) & 3];
+      this->Store(i, result);
+    }
+  }
+};
+
+double* AddDoubles(vtkPointData* pd, const char* name, int components, vtkIdType n)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(name);
+  array->SetNumberOfComponents(components);
+  dtivtk::AllocateTuples(array, n);
+  pd->AddArray(array);
+  return array->GetPointer(0);
+}
+} // namespace
+
+vtkDTITensorEstimation::vtkDTITensorEstimation()
+{
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+int vtkDTITensorEstimation::FillInputPortInformation(int, vtkInformation* info)
+{
+  // Any dataset is accepted so that a non-image input gets this filter's own error.
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  return 1;
+}
+
+int vtkDTITensorEstimation::RequestInformation(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The output has the input's grid; the executive copies WHOLE_EXTENT, SPACING, ORIGIN and
+  // DIRECTION of an image input. Only the scalars' description changes.
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  if (!inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+  }
+  vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_DOUBLE, 1);
+  return 1;
+}
+
+vtkDTITensorEstimation::~vtkDTITensorEstimation()
+{
+  this->SetMaskArray(nullptr);
+}
+
+bool vtkDTITensorEstimation::SelectMask(vtkImageData* input, vtkDataArray*& mask)
+{
+  mask = nullptr;
+  const char* name = this->MaskArray;
+  if (!name || !*name || std::string(name) == "None")
+    return true;
+  mask = input->GetPointData()->GetArray(name);
+  if (!mask || mask->GetNumberOfComponents() != 1 ||
+    mask->GetNumberOfTuples() != input->GetNumberOfPoints())
+  {
+    vtkErrorMacro("The mask '" << name << "' is "
+                               << (mask ? "not one value per point" : "not a point array")
+                               << " of the input: expected a point array of 1 component "
+                               << "(0 outside the brain), or None.");
+    mask = nullptr;
+    return false;
+  }
+  return true;
+}
+
+int vtkDTITensorEstimation::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* data = vtkDataSet::GetData(inputVector[0], 0);
+  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  vtkImageData* input = vtkImageData::SafeDownCast(data);
+  this->SchemeInformation.clear();
+  if (!input || !output)
+  {
+    vtkErrorMacro("Expected a vtkImageData input (a DWI volume), got "
+      << (data ? data->GetClassName() : "nothing") << ".");
+    return 0;
+  }
+  output->CopyStructure(input);
+  output->GetFieldData()->ShallowCopy(input->GetFieldData());
+  vtkDataArray* dwi = this->GetInputArrayToProcess(0, inputVector);
+  const char* chosen = this->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME());
+  if (!dwi && (!chosen || !*chosen))
+  {
+    // No array chosen (a pvpython proxy made before its input ran): the active scalars.
+    dwi = input->GetPointData()->GetScalars();
+  }
+  else if (!dwi && input->GetPointData()->GetScalars())
+  {
+    // pvpython picks the default from the active source before Input= is applied, so a
+    // choice can name an array of another dataset: the input's own DWI is meant.
+    dwi = input->GetPointData()->GetScalars();
+    vtkWarningMacro("The DWI array '" << chosen << "' is not a point array of the input: "
+                                      << "using its active scalars '" << dwi->GetName()
+                                      << "' instead.");
+  }
+  if (!dwi)
+  {
+    vtkErrorMacro("The input has no DWI point array: expected scalars with one component per "
+                  "diffusion-weighted volume (the DTI Nrrd Reader's 'DWI').");
+    return 0;
+  }
+  const int volumes = dwi->GetNumberOfComponents();
+  const vtkIdType n = input->GetNumberOfPoints();
+  if (dwi->GetNumberOfTuples() != n)
+  {
+    vtkErrorMacro("The DWI array '" << dwi->GetName() << "' has " << dwi->GetNumberOfTuples()
+                                    << " tuples for " << n << " points: expected one per point.");
+    return 0;
+  }
+  fit::Scheme scheme;
+  fit::Options options;
+  std::string error;
+  if (!ReadScheme(input->GetFieldData(), volumes, scheme, error))
+  {
+    vtkErrorMacro("Cannot estimate tensors: " << error << ".");
+    return 0;
+  }
+  if (this->FitMethod < OLS || this->FitMethod > NLLS || this->Iterations < 1)
+  {
+    vtkErrorMacro("FitMethod is " << this->FitMethod << " and Iterations " << this->Iterations
+                                  << ": expected 0 (OLS) to 3 (NLLS) and at least 1.");
+    return 0;
+  }
+  options.method = static_cast<fit::Method>(this->FitMethod);
+  options.iterations = this->Iterations;
+  options.b0Threshold = this->B0Threshold;
+  options.maximumB = this->MaximumB;
+  fit::Fitter fitter;
+  if (!fitter.Prepare(scheme, options, error))
+  {
+    vtkErrorMacro("Cannot estimate tensors from '" << dwi->GetName() << "': " << error << ".");
+    return 0;
+  }
+  this->SchemeInformation = fitter.DescribeScheme();
+  vtkDataArray* mask = nullptr;
+  if (!this->SelectMask(input, mask))
+    return 0;
+
+  // Output arrays (9 + 2 doubles, one byte, FA and MD) and the mask's bytes; nothing per
+  // volume: signals are converted one voxel at a time.
+  const double bytes = static_cast<double>(n) *
+    ((11.0 + (this->ComputeFA ? 1 : 0) + (this->ComputeMD ? 1 : 0)) * sizeof(double) + 2.0);
+  if (!dtivtk::FitsMemoryBudget(bytes, "the tensor estimation's output arrays", error))
+  {
+    vtkErrorMacro("Cannot estimate tensors for " << n << " voxels: " << error << ".");
+    return 0;
+  }
+  vtkPointData* pd = output->GetPointData();
+  Outputs out;
+  try
+  {
+    out.tensors = AddDoubles(pd, dtivtk::kTensors, 9, n);
+    pd->SetActiveTensors(dtivtk::kTensors);
+    out.s0 = AddDoubles(pd, "S0", 1, n);
+    out.residual = AddDoubles(pd, "Residual", 1, n);
+    vtkNew<vtkUnsignedCharArray> status;
+    status->SetName("FitStatus");
+    dtivtk::AllocateTuples(status, n);
+    pd->AddArray(status);
+    out.status = status->GetPointer(0);
+    if (this->ComputeFA)
+      out.fa = AddDoubles(pd, dtivtk::kFA, 1, n);
+    if (this->ComputeMD)
+      out.md = AddDoubles(pd, dtivtk::kMeanDiffusivity, 1, n);
+  }
+  catch (const std::bad_alloc&)
+  {
+    output->GetPointData()->Initialize();
+    vtkErrorMacro("Not enough memory for the output arrays of " << n << " voxels.");
+    return 0;
+  }
+  pd->SetActiveScalars("S0");
+
+  std::vector<int> b0Volumes;
+  for (int v = 0; v < volumes; ++v)
+    if (scheme.bValues[v] <= this->B0Threshold)
+      b0Volumes.push_back(v);
+  // The mask read once into bytes (vtkDataArray::GetComponent is not thread-safe for every
+  // array kind): 1 where the mask is non-zero.
+  std::vector<unsigned char> inside;
+  if (mask)
+  {
+    inside.resize(static_cast<std::size_t>(n));
+    for (vtkIdType i = 0; i < n; ++i)
+      inside[i] = mask->GetComponent(i, 0) != 0.0 ? 1 : 0;
+  }
+  vtkSMPThreadLocal<Local> locals;
+  bool ran = false;
+  auto run = [&](auto* signals) {
+    using T = typename std::remove_const<typename std::remove_pointer<decltype(signals)>::type>::type;
+    const FitWork<T> work{ signals, volumes, mask ? inside.data() : nullptr, fitter, b0Volumes, this->S0MaskThreshold, out,
+      locals };
+    // Blocks one after the other, each in parallel: progress and abort between blocks.
+    const vtkIdType blocks = std::max<vtkIdType>(1, std::min<vtkIdType>(20, n / 20000));
+    for (vtkIdType b = 0; b < blocks && !this->CheckAbort(); ++b)
+    {
+      vtkSMPTools::For(b * n / blocks, (b + 1) * n / blocks, work);
+      this->UpdateProgress(static_cast<double>(b + 1) / blocks);
+    }
+    ran = true;
+  };
+  vtkDataArray* contiguous = dwi;
+  vtkSmartPointer<vtkDataArray> copy;
+  if (!dwi->HasStandardMemoryLayout())
+  {
+    // A non-AOS array (rare: a generated one) is copied once into a plain one.
+    copy.TakeReference(vtkDataArray::CreateDataArray(VTK_DOUBLE));
+    copy->DeepCopy(dwi);
+    contiguous = copy;
+  }
+  switch (contiguous->GetDataType())
+  {
+    vtkTemplateMacro(run(static_cast<const VTK_TT*>(contiguous->GetVoidPointer(0))));
+  }
+  std::array<vtkIdType, 4> total{ { 0, 0, 0, 0 } };
+  for (Local& local : locals)
+  {
+    fit::Fitter::DeleteWorkspace(local.workspace);
+    local.workspace = nullptr;
+    for (int k = 0; k < 4; ++k)
+      total[k] += local.counts[k];
+  }
+  if (!ran)
+  {
+    vtkErrorMacro("The DWI array '" << dwi->GetName() << "' is of type "
+                                    << dwi->GetDataTypeAsString() << ", expected numbers.");
+    return 0;
+  }
+  if (total[static_cast<int>(fit::Status::Failed)] > 0)
+  {
+    vtkWarningMacro(<< total[static_cast<int>(fit::Status::Failed)] << " of " << n
+                    << " voxels have no usable signal (all <= 0, NaN or Inf): their tensors are "
+                    << "0 (FitStatus = 3).");
+  }
+  return 1;
+}
+
+void vtkDTITensorEstimation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "MaskArray: " << (this->MaskArray ? this->MaskArray : "(none)") << "\n";
+  os << indent << "FitMethod: " << this->FitMethod << "\n";
+  os << indent << "Iterations: " << this->Iterations << "\n";
+  os << indent << "B0Threshold: " << this->B0Threshold << "\n";
+  os << indent << "MaximumB: " << this->MaximumB << "\n";
+  os << indent << "S0MaskThreshold: " << this->S0MaskThreshold << "\n";
+  os << indent << "ComputeFA: " << this->ComputeFA << "\n";
+  os << indent << "ComputeMD: " << this->ComputeMD << "\n";
+  os << indent << "SchemeInformation: " << this->SchemeInformation << "\n";
+}
