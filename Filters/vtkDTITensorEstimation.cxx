@@ -92,6 +92,7 @@ struct Local
   fit::Fitter::Workspace* workspace = nullptr;
   std::vector<double> signals;
   std::array<vtkIdType, 4> counts{ { 0, 0, 0, 0 } }; // per fit::Status
+  vtkIdType empty = 0; // failed voxels whose signals are all 0 (background), not warned about
 };
 
 // Fits voxels [begin, end). Each voxel is a pure function of its own signals: deterministic.
@@ -163,6 +164,11 @@ struct FitWork
         this->Fitter.Fit(s, *local.workspace, result);
       }
       ++local.counts[static_cast<int>(result.status) & 3];
+      if (result.status == fit::Status::Failed &&
+        std::all_of(s, s + this->Volumes, [](double x) { return x == 0.0; }))
+      {
+        ++local.empty;
+      }
       this->Store(i, result);
     }
   }
@@ -384,8 +390,10 @@ int vtkDTITensorEstimation::RequestData(
     vtkTemplateMacro(run(static_cast<const VTK_TT*>(contiguous->GetVoidPointer(0))));
   }
   std::array<vtkIdType, 4> total{ { 0, 0, 0, 0 } };
+  vtkIdType empty = 0;
   for (Local& local : locals)
   {
+    empty += local.empty;
     fit::Fitter::DeleteWorkspace(local.workspace);
     local.workspace = nullptr;
     for (int k = 0; k < 4; ++k)
@@ -397,11 +405,13 @@ int vtkDTITensorEstimation::RequestData(
                                     << dwi->GetDataTypeAsString() << ", expected numbers.");
     return 0;
   }
-  if (total[static_cast<int>(fit::Status::Failed)] > 0)
+  // Voxels of zeros only are the background that scanners and Slicer write outside the head:
+  // FitStatus 3 like the others, but no warning (every such file would give one).
+  const vtkIdType unusable = total[static_cast<int>(fit::Status::Failed)] - empty;
+  if (unusable > 0)
   {
-    vtkWarningMacro(<< total[static_cast<int>(fit::Status::Failed)] << " of " << n
-                    << " voxels have no usable signal (all <= 0, NaN or Inf): their tensors are "
-                    << "0 (FitStatus = 3).");
+    vtkWarningMacro(<< unusable << " of " << n << " voxels have no usable signal (<= 0, NaN or "
+                    << "Inf, not all 0): their tensors are 0 (FitStatus = 3).");
   }
   return 1;
 }

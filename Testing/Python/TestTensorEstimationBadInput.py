@@ -147,8 +147,9 @@ for method in ["OLS", "WLS", "Iterated WLS", "NLLS"]:
     t = dtitest.tensors33(point_array(out, "Tensors"))
     check_close("bad voxels %s: clean voxels' D" % method, t[8:], D, 1e-12)
     check(np.all(t[status == 3] == 0), "bad voxels %s: failed voxels' tensors are 0" % method)
-    check("voxels have no usable signal" in text, "bad voxels %s: a warning counts the failed"
-          % method)
+    warned = np.sum(status == 3) - 1  # voxel 1 is all 0: background, not warned about
+    check("%d of 24 voxels have no usable signal" % warned in text, "bad voxels %s: a warning "
+          "counts the %d failed voxels that are not all 0" % (method, warned))
 
 mask = np.ones(N)
 mask[:5] = 0
