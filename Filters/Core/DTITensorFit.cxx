@@ -277,8 +277,20 @@ void Fitter::Fit(const double* signals, Workspace& ws, Result& out) const
   const std::size_t usable = static_cast<std::size_t>(ok.sum());
   if (usable < 7)
     return;
+  const Method method = data.options.method;
   Vector7 p = Vector7::Zero();
-  if (usable == n)
+  if (method == Method::IWLS)
+  {
+    // MRtrix3 dwi2tensor's default: a first WLS weighted by the measured S^2 (divided by the
+    // largest), then `iterations` reweightings by the predictions.
+    const double top = (ok > 0).select(s, 0.0).maxCoeff();
+    Values(ws.w).array() =
+      (ok > 0).select((s / top).square().max(std::numeric_limits<double>::min()), 0.0);
+    Values(ws.t).array() = Values(ws.w).array() * Values(ws.y).array();
+    if (!SolveNormal(data, ws.w.data(), ws.t.data(), p))
+      return;
+  }
+  else if (usable == n)
   {
     const Eigen::Map<const Eigen::Matrix<double, 8, Eigen::Dynamic>> pinv(
       data.pinv.data(), 8, static_cast<Eigen::Index>(n));
@@ -292,7 +304,6 @@ void Fitter::Fit(const double* signals, Workspace& ws, Result& out) const
     if (!SolveNormal(data, ws.ok.data(), ws.t.data(), p))
       return;
   }
-  const Method method = data.options.method;
   const int reweightings = method == Method::OLS ? 0
     : method == Method::IWLS                     ? data.options.iterations
                                                  : 1;

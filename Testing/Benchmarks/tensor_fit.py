@@ -254,8 +254,10 @@ def condition(args, b, ndir, snr, rng):
 
 
 GOALS = []
-SAME = {"OLS": ("MRtrix3 OLS", "Teem OLS", "DIPY OLS"), "WLS": ("MRtrix3 WLS", "Teem WLS", "DIPY WLS"),
-        "IWLS": ("MRtrix3 IWLS",), "NLLS": ("DIPY NLLS", "Teem NLLS")}
+# The peers' same methods. Teem's "wls" refits once more after its first weighted fit (-wlsi 1
+# by default): an iterated WLS, so it is compared with our IWLS, not with our single WLS.
+SAME = {"OLS": ("MRtrix3 OLS", "Teem OLS", "DIPY OLS"), "WLS": ("MRtrix3 WLS", "DIPY WLS"),
+        "IWLS": ("MRtrix3 IWLS", "Teem WLS"), "NLLS": ("DIPY NLLS", "Teem NLLS")}
 
 
 def goal_table():

@@ -71,6 +71,11 @@ std::vector<double> Signals(const Scheme& s, const Tensor& d, double s0, double 
   for (std::size_t i = 0; i < s.bValues.size(); ++i)
   {
     const double b = s.bValues[i] <= b0 ? 0 : s.bValues[i];
+    if (b == 0)
+    {
+      out.push_back(s0); // whatever the direction (a b = 0 volume's may be NaN)
+      continue;
+    }
     const Vector3 g = s.directions[i];
     const double norm2 = g.squaredNorm();
     const Vector3 u = norm2 > 0 ? Vector3(g / std::sqrt(norm2)) : Vector3::UnitX();
@@ -358,8 +363,11 @@ TEST(TensorFit, B0WrittenAsFiveIsAB0Volume)
   ASSERT_TRUE(fitter.Prepare(s, o, error)) << error;
   EXPECT_NE(fitter.DescribeScheme().find("2 b = 0 (b <= 10)"), std::string::npos)
     << fitter.DescribeScheme();
-  const Result r = FitOne(s, o, Signals(s, d, 600, 10));
+  const std::vector<double> signals = Signals(s, d, 600, 10);
+  ASSERT_EQ(signals[1], 600.0);
+  const Result r = FitOne(s, o, signals);
   EXPECT_LT(RelativeError(r.d, d), 1e-10);
+  EXPECT_NEAR(r.s0, 600, 1e-7);
   // With a threshold of 0 the b = 5 volumes are weighted ones: a NaN direction is then an error.
   o.b0Threshold = 0;
   EXPECT_FALSE(fitter.Prepare(s, o, error));
