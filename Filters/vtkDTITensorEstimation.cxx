@@ -405,6 +405,12 @@ int vtkDTITensorEstimation::RequestData(
                                     << dwi->GetDataTypeAsString() << ", expected numbers.");
     return 0;
   }
+  if (this->GetAbortExecute())
+  {
+    // Aborted by the user: an empty output rather than half-fitted arrays, and no error.
+    output->Initialize();
+    return 1;
+  }
   // Voxels of zeros only are the background that scanners and Slicer write outside the head:
   // FitStatus 3 like the others, but no warning (every such file would give one).
   const vtkIdType unusable = total[static_cast<int>(fit::Status::Failed)] - empty;

@@ -162,4 +162,49 @@ dim[:7] *= 0.01  # S0 = 10 there
 out, _ = run(producer(dim, bvals, g), S0MaskThreshold=50)
 status = point_array(out, "FitStatus")
 check(np.all(status[:7] == 2) and np.all(status[7:] == 0), "S0 mask: S0 <= 50 masked")
+# Progress in blocks and abort on a 200 000-voxel image; the threads do not change a bit.
+from vtkmodules.vtkCommonCore import vtkSMPTools
+big = vtkImageData()
+big.SetDimensions(100, 100, 20)
+rng = np.random.default_rng(17)
+noisy = np.tile(clean[0], (200000, 1)) * rng.uniform(0.9, 1.1, (200000, len(bvals)))
+array = numpy_to_vtk(np.ascontiguousarray(noisy, dtype=np.float32), deep=1)
+array.SetName("DWI")
+big.GetPointData().SetScalars(array)
+for name, field in (("DWIBValues", bvals), ("DWIGradients", g)):
+    a = numpy_to_vtk(np.ascontiguousarray(field, dtype=float), deep=1)
+    a.SetName(name)
+    big.GetFieldData().AddArray(a)
+source = simple.TrivialProducer()
+source.GetClientSideObject().SetOutput(big)
+fit = simple.DTITensorEstimation(Input=source, FitMethod="NLLS")
+algorithm = fit.GetClientSideObject()
+progress = []
+watch = algorithm.AddObserver("ProgressEvent", lambda o, e: progress.append(o.GetProgress()))
+fit.UpdatePipeline()
+algorithm.RemoveObserver(watch)  # the first run's progress only
+results = {}
+for threads in (1, 2):
+    vtkSMPTools.Initialize(threads)
+    fit.FitMethod = "OLS"
+    fit.UpdatePipeline()
+    fit.FitMethod = "NLLS"
+    fit.UpdatePipeline()
+    results[threads] = vtk_to_numpy(algorithm.GetOutput().GetPointData().GetArray("Tensors")).copy()
+vtkSMPTools.Initialize(0)
+check(len(progress) >= 10 and progress == sorted(progress) and progress[-1] == 1.0,
+      "progress in %d increasing steps up to 1" % len(progress))
+check(np.array_equal(results[1], results[2]), "NLLS tensors on 1 and 2 threads: the same bits")
+tag = algorithm.AddObserver("ProgressEvent", lambda o, e: o.AbortExecuteOn())
+fit.FitMethod = "WLS"
+with CapturedErrors() as log:
+    fit.UpdatePipeline()
+aborted = algorithm.GetOutput()
+check(aborted.GetNumberOfPoints() == 0 and "ERROR" not in log.text,
+      "aborted: an empty output, no error")
+algorithm.RemoveObserver(tag)
+algorithm.AbortExecuteOff()
+fit.FitMethod = "OLS"
+fit.UpdatePipeline()
+check(algorithm.GetOutput().GetNumberOfPoints() == 200000, "the next run: all 200000 voxels")
 dtitest.finish()
