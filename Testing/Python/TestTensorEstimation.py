@@ -9,9 +9,9 @@
 2. MRtrix3's in-vivo crop exported with `mrconvert -export_grad_fsl` (NIfTI + bval/bvec, FSL
    frame), read by the DTI Nifti Reader with BValuesFile / BVectorsFile, fitted with b <= 1500
    (MaximumB; DTI is meant for b <= ~1500, the crop has shells 700, 1200, 2800), against
-   `dwi2tensor -ols -iter 0` (OLS) and `-ols -iter 2` (iterated WLS) on the b <= 1500 volumes (dwiextract
-   -shells), inside the crop's brain mask: FA within 1e-3, and the tensors themselves in world
-   RAS (MRtrix3 writes scanner-axes tensors; the reader rotated FSL's bvecs out of the voxel
+   `dwi2tensor -ols -iter 0` (OLS) and `dwi2tensor` (its default, iterated WLS) on the
+   b <= 1500 volumes (dwiextract -shells, b = 0.5 written as 0), inside the crop's brain mask:
+   FA within 1e-5 (the issue asks 1e-3), and the tensors themselves in world RAS (MRtrix3 writes scanner-axes tensors; the reader rotated FSL's bvecs out of the voxel
    frame, so a wrong rotation fails here). Teem `tend estim -est lls` on the same volumes (a
    NRRD written here with FSL's voxel-frame gradients: FA does not depend on the frame): FA.
 3. UKF's single-tensor phantom (LPS, a measurement frame flipping x and y): fibers tracked from
@@ -109,17 +109,21 @@ simple.Delete(fit)
 nii = os.path.join(work, "dwi.nii")
 bval, bvec = os.path.join(work, "dwi.bval"), os.path.join(work, "dwi.bvec")
 niftitest.mrtrix("mrconvert", niftitest.MSMT_DWI, nii, "-export_grad_fsl", bvec, bval)
+# The peers get the b <= 1500 volumes with the b = 0.5 volumes written as b = 0, as our B0
+# Threshold (10) takes them (dwi2tensor would fit them at b = 0.5: FA 1.6e-4 off for OLS).
+bval0 = os.path.join(work, "dwi-b0.bval")
+b_file = np.loadtxt(bval).ravel()
+np.savetxt(bval0, np.where(b_file <= 10, 0, b_file)[None], fmt="%g")
 low = os.path.join(work, "dwi-b1500.mif")
-niftitest.mrtrix("dwiextract", niftitest.MSMT_DWI, "-shells", "0,700,1200", low)
+niftitest.mrtrix("dwiextract", nii, "-fslgrad", bvec, bval0, "-shells", "0,700,1200", low)
 mask_nii = os.path.join(work, "mask.nii")
 niftitest.mrtrix("mrconvert", niftitest.MSMT_MASK, mask_nii)
 brain = np.asarray(nib.load(mask_nii).dataobj).ravel(order="F") > 0  # x fastest, as VTK
 peers = {}
-# dwi2tensor -ols alone is OLS then 2 reweightings: "-iter 0" makes it the plain OLS fit, and
-# "-ols -iter 2" is our Iterated WLS (an OLS start, then 2 fits weighted by the last one's
-# predicted signal). dwi2tensor's default starts from a WLS weighted by the measured signal
-# instead: FA differs from ours by up to 7e-3 here (not the same method; not compared).
-for label, options in (("OLS", ["-ols", "-iter", "0"]), ("Iterated WLS", ["-ols", "-iter", "2"])):
+# dwi2tensor -ols alone is OLS then 2 reweightings: "-iter 0" makes it the plain OLS fit.
+# Its default (a WLS weighted by the measured S^2, then 2 reweightings by the predicted signal)
+# is our Iterated WLS with Iterations 2.
+for label, options in (("OLS", ["-ols", "-iter", "0"]), ("Iterated WLS", [])):
     out = os.path.join(work, "dt-%s.nii" % label.replace(" ", ""))
     niftitest.mrtrix("dwi2tensor", *options, low, out)
     values = np.asarray(nib.load(out).dataobj, dtype=float).reshape(-1, 6, order="F")
@@ -148,15 +152,45 @@ for label, d_mrtrix in peers.items():
     fit, image = estimate(reader, FitMethod=label, MaximumB=1500)
     ours = tensors(image)
     fa_ours = dtitest.point_array(image, "FA")
+    # The issue asks 1e-3; the same method on the same numbers gives float32 rounding (MRtrix3
+    # writes float32), so 1e-5 here.
     check_close("in vivo %s: FA = dwi2tensor's in the brain mask" % label, fa_ours[compared],
-                niftitest.fa(d_mrtrix)[compared], 1e-3)
+                niftitest.fa(d_mrtrix)[compared], 1e-5)
     if label == "OLS":
-        # The frame check (FA is blind to it). Not exact: the b = 0.5 volumes are b = 0 here
-        # (B0 Threshold 10), dwi2tensor keeps b = 0.5 in its design matrix.
+        # The frame check (FA is blind to it).
         scale = np.abs(d_mrtrix[compared]).max()
         check_close("in vivo OLS: tensors (world RAS) = dwi2tensor's, relative to max |D|",
-                    ours[compared] / scale, d_mrtrix[compared] / scale, 1e-3)
+                    ours[compared] / scale, d_mrtrix[compared] / scale, 1e-5)
     simple.Delete(fit)
+
+# The reader's other gradient paths: bvecs written one row per volume (the same scheme), Voxel
+# Space output (gradients, hence tensors, in the voxel axes: D_voxel = R^T D_world R, R the
+# polar rotation of the NIfTI matrix), and its errors.
+rows = os.path.join(work, "dwi-rows.bvec")
+np.savetxt(rows, np.loadtxt(bvec).reshape(3, -1).T, fmt="%.17g")
+transposed = dtitest.fetch(simple.DTINiftiReader(FileName=nii, BValuesFile=bval,
+                                                 BVectorsFile=rows))
+check_close("bvecs one row per volume: the same DWIGradients",
+            niftitest.field(transposed, "DWIGradients"), niftitest.field(read_dwi,
+                                                                        "DWIGradients"), 0)
+voxel_reader = simple.DTINiftiReader(FileName=nii, BValuesFile=bval, BVectorsFile=bvec,
+                                     OutputSpace="Voxel Space")
+fit, image = estimate(voxel_reader, FitMethod="OLS", MaximumB=1500)
+R = niftitest.polar(nib.load(nii).affine[:3, :3])
+fit_world, image_world = estimate(reader, FitMethod="OLS", MaximumB=1500)
+check_close("Voxel Space: tensors = R^T D_world R (mm^2/s)", tensors(image)[compared],
+            np.einsum("ji,njk,kl->nil", R, tensors(image_world)[compared], R), 1e-15)
+simple.Delete(fit)
+simple.Delete(fit_world)
+for label, values, vectors, words in (
+        ("only a .bval", bval, "", "only BValuesFile is set"),
+        ("a .bvec of 101 volumes", bval, rows + "-short", "expected 102 b-values and 3 rows"),
+        ("a word in the .bval", bval + "-word", bvec, "expected finite numbers")):
+    np.savetxt(rows + "-short", np.loadtxt(rows)[:-1], fmt="%.9g")
+    open(bval + "-word", "w").write(open(bval).read().replace("0", "zero", 1))
+    image, errors = niftitest.read(nii, BValuesFile=values, BVectorsFile=vectors)
+    check(words in errors and image.GetNumberOfPoints() == 0,
+          "DTI Nifti Reader, %s: the error says '%s', empty output" % (label, words))
 
 # Teem on the same b <= 1500 volumes: a NRRD of the NIfTI's values, gradients in FSL's frame
 # scaled by sqrt(b / b_max) (the NA-MIC convention), b <= 10 written as b = 0.
@@ -179,7 +213,7 @@ open(teem_nrrd, "w").write("\n".join(lines) + "\n")
 fit, image = estimate(reader, FitMethod="OLS", MaximumB=1500)
 check_close("in vivo OLS: FA = Teem tend estim -est lls's in the brain mask",
             dtitest.point_array(image, "FA")[compared], teem_fa(teem_nrrd, "invivo")[compared],
-            1e-3)
+            1e-5)
 simple.Delete(fit)
 
 # 3. UKF's single-tensor phantom: fibers along the bundle ---------------------------------------

@@ -28,7 +28,7 @@ simple.LoadPlugin(args.plugin, remote=False, ns=vars(simple))
 
 # 1. The DWI series: volumes as the components of "DWI", b-values and gradients in field data.
 dwi = simple.DTINrrdReader(FileName=args.dwi)
-# 2. Tensors: iterated WLS (MRtrix3 dwi2tensor -ols -iter 2), FA on (the default). The helix's
+# 2. Tensors: iterated WLS (MRtrix3 dwi2tensor's default), FA on (the default). The helix's
 # background (b0 < 47, weighted signals ~0) is masked by its b0 instead of failing the fit.
 tensors = simple.DTITensorEstimation(Input=dwi, DWIArray=["POINTS", "DWI"],
                                      FitMethod="Iterated WLS", S0MaskThreshold=50)
