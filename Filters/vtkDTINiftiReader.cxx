@@ -236,7 +236,8 @@ bool ReadFslScheme(const char* bvalPath, const char* bvecPath, int volumes,
   const bool threeRows = gRows.size() == 3 && gRows[0].size() == n && gRows[1].size() == n &&
     gRows[2].size() == n;
   const bool oneRowEach = gRows.size() == n &&
-    std::all_of(gRows.begin(), gRows.end(), [](const std::vector<double>& r) { return r.size() == 3; });
+    std::all_of(gRows.begin(), gRows.end(),
+      [](const std::vector<double>& row) { return row.size() == 3; });
   if (b.size() != n || (!threeRows && !oneRowEach))
   {
     error = "'" + std::string(bvalPath) + "' has " + std::to_string(b.size()) +

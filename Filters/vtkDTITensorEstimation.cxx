@@ -32,6 +32,18 @@
 
 vtkStandardNewMacro(vtkDTITensorEstimation);
 
+// Raw pointers into the output arrays (null when off).
+struct vtkDTITensorEstimationOutputs
+{
+  double* tensors = nullptr;
+  double* s0 = nullptr;
+  double* residual = nullptr;
+  unsigned char* status = nullptr;
+  double* fa = nullptr;
+  double* md = nullptr;
+};
+
+
 namespace
 {
 namespace fit = dti::fit;
@@ -74,16 +86,7 @@ bool ReadScheme(vtkFieldData* fd, int volumes, fit::Scheme& scheme, std::string&
   return true;
 }
 
-// Raw pointers into the output arrays (null when off).
-struct Outputs
-{
-  double* tensors = nullptr;
-  double* s0 = nullptr;
-  double* residual = nullptr;
-  unsigned char* status = nullptr;
-  double* fa = nullptr;
-  double* md = nullptr;
-};
+using Outputs = vtkDTITensorEstimationOutputs;
 
 // Per thread: the core's scratch and one voxel's signals. Deleted by the filter after the run
 // (vtkSMPThreadLocal copies its exemplar, so no owning member here).
@@ -239,21 +242,9 @@ bool vtkDTITensorEstimation::SelectMask(vtkImageData* input, vtkDataArray*& mask
   return true;
 }
 
-int vtkDTITensorEstimation::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+vtkDataArray* vtkDTITensorEstimation::SelectDWI(
+  vtkInformationVector** inputVector, vtkImageData* input)
 {
-  vtkDataSet* data = vtkDataSet::GetData(inputVector[0], 0);
-  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
-  vtkImageData* input = vtkImageData::SafeDownCast(data);
-  this->SchemeInformation.clear();
-  if (!input || !output)
-  {
-    vtkErrorMacro("Expected a vtkImageData input (a DWI volume), got "
-      << (data ? data->GetClassName() : "nothing") << ".");
-    return 0;
-  }
-  output->CopyStructure(input);
-  output->GetFieldData()->ShallowCopy(input->GetFieldData());
   vtkDataArray* dwi = this->GetInputArrayToProcess(0, inputVector);
   const char* chosen = this->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME());
   if (!dwi && (!chosen || !*chosen))
@@ -274,56 +265,63 @@ int vtkDTITensorEstimation::RequestData(
   {
     vtkErrorMacro("The input has no DWI point array: expected scalars with one component per "
                   "diffusion-weighted volume (the DTI Nrrd Reader's 'DWI').");
-    return 0;
+    return nullptr;
   }
-  const int volumes = dwi->GetNumberOfComponents();
-  const vtkIdType n = input->GetNumberOfPoints();
-  if (dwi->GetNumberOfTuples() != n)
+  if (dwi->GetNumberOfTuples() != input->GetNumberOfPoints())
   {
     vtkErrorMacro("The DWI array '" << dwi->GetName() << "' has " << dwi->GetNumberOfTuples()
-                                    << " tuples for " << n << " points: expected one per point.");
-    return 0;
+                                    << " tuples for " << input->GetNumberOfPoints()
+                                    << " points: expected one per point.");
+    return nullptr;
   }
+  return dwi;
+}
+
+bool vtkDTITensorEstimation::PrepareFit(
+  vtkImageData* input, vtkDataArray* dwi, dti::fit::Fitter& fitter, std::vector<int>& b0Volumes)
+{
   fit::Scheme scheme;
-  fit::Options options;
   std::string error;
-  if (!ReadScheme(input->GetFieldData(), volumes, scheme, error))
+  if (!ReadScheme(input->GetFieldData(), dwi->GetNumberOfComponents(), scheme, error))
   {
     vtkErrorMacro("Cannot estimate tensors: " << error << ".");
-    return 0;
+    return false;
   }
   if (this->FitMethod < OLS || this->FitMethod > NLLS || this->Iterations < 1)
   {
     vtkErrorMacro("FitMethod is " << this->FitMethod << " and Iterations " << this->Iterations
                                   << ": expected 0 (OLS) to 3 (NLLS) and at least 1.");
-    return 0;
+    return false;
   }
+  fit::Options options;
   options.method = static_cast<fit::Method>(this->FitMethod);
   options.iterations = this->Iterations;
   options.b0Threshold = this->B0Threshold;
   options.maximumB = this->MaximumB;
-  fit::Fitter fitter;
   if (!fitter.Prepare(scheme, options, error))
   {
     vtkErrorMacro("Cannot estimate tensors from '" << dwi->GetName() << "': " << error << ".");
-    return 0;
+    return false;
   }
   this->SchemeInformation = fitter.DescribeScheme();
-  vtkDataArray* mask = nullptr;
-  if (!this->SelectMask(input, mask))
-    return 0;
+  for (std::size_t v = 0; v < scheme.bValues.size(); ++v)
+    if (scheme.bValues[v] <= this->B0Threshold)
+      b0Volumes.push_back(static_cast<int>(v));
+  return true;
+}
 
-  // Output arrays (9 + 2 doubles, one byte, FA and MD) and the mask's bytes; nothing per
-  // volume: signals are converted one voxel at a time.
+namespace
+{
+// The output arrays (after the memory budget's check); false with `error`.
+bool AllocateOutputs(vtkPointData* pd, vtkIdType n, bool fa, bool md, bool mask, Outputs& out,
+  std::string& error)
+{
+  // 9 + 2 doubles, one status byte, FA and MD, the mask's bytes; nothing per volume: the
+  // signals are converted one voxel at a time.
   const double bytes = static_cast<double>(n) *
-    ((11.0 + (this->ComputeFA ? 1 : 0) + (this->ComputeMD ? 1 : 0)) * sizeof(double) + 2.0);
+    ((11.0 + (fa ? 1 : 0) + (md ? 1 : 0)) * sizeof(double) + (mask ? 2.0 : 1.0));
   if (!dtivtk::FitsMemoryBudget(bytes, "the tensor estimation's output arrays", error))
-  {
-    vtkErrorMacro("Cannot estimate tensors for " << n << " voxels: " << error << ".");
-    return 0;
-  }
-  vtkPointData* pd = output->GetPointData();
-  Outputs out;
+    return false;
   try
   {
     out.tensors = AddDoubles(pd, dtivtk::kTensors, 9, n);
@@ -335,38 +333,30 @@ int vtkDTITensorEstimation::RequestData(
     dtivtk::AllocateTuples(status, n);
     pd->AddArray(status);
     out.status = status->GetPointer(0);
-    if (this->ComputeFA)
-      out.fa = AddDoubles(pd, dtivtk::kFA, 1, n);
-    if (this->ComputeMD)
-      out.md = AddDoubles(pd, dtivtk::kMeanDiffusivity, 1, n);
+    out.fa = fa ? AddDoubles(pd, dtivtk::kFA, 1, n) : nullptr;
+    out.md = md ? AddDoubles(pd, dtivtk::kMeanDiffusivity, 1, n) : nullptr;
   }
   catch (const std::bad_alloc&)
   {
-    output->GetPointData()->Initialize();
-    vtkErrorMacro("Not enough memory for the output arrays of " << n << " voxels.");
-    return 0;
+    pd->Initialize();
+    error = "not enough memory for the output arrays";
+    return false;
   }
   pd->SetActiveScalars("S0");
+  return true;
+}
+} // namespace
 
-  std::vector<int> b0Volumes;
-  for (int v = 0; v < volumes; ++v)
-    if (scheme.bValues[v] <= this->B0Threshold)
-      b0Volumes.push_back(v);
-  // The mask read once into bytes (vtkDataArray::GetComponent is not thread-safe for every
-  // array kind): 1 where the mask is non-zero.
-  std::vector<unsigned char> inside;
-  if (mask)
-  {
-    inside.resize(static_cast<std::size_t>(n));
-    for (vtkIdType i = 0; i < n; ++i)
-      inside[i] = mask->GetComponent(i, 0) != 0.0 ? 1 : 0;
-  }
+bool vtkDTITensorEstimation::FitVoxels(vtkDataArray* dwi, const dti::fit::Fitter& fitter,
+  const unsigned char* mask, const std::vector<int>& b0Volumes, const Outputs& out)
+{
+  const vtkIdType n = dwi->GetNumberOfTuples();
   vtkSMPThreadLocal<Local> locals;
   bool ran = false;
   auto run = [&](auto* signals) {
-    using T = typename std::remove_const<typename std::remove_pointer<decltype(signals)>::type>::type;
-    const FitWork<T> work{ signals, volumes, mask ? inside.data() : nullptr, fitter, b0Volumes, this->S0MaskThreshold, out,
-      locals };
+    using T = std::remove_const_t<std::remove_pointer_t<decltype(signals)>>;
+    const FitWork<T> work{ signals, dwi->GetNumberOfComponents(), mask, fitter, b0Volumes,
+      this->S0MaskThreshold, out, locals };
     // Blocks one after the other, each in parallel: progress and abort between blocks.
     const vtkIdType blocks = std::max<vtkIdType>(1, std::min<vtkIdType>(20, n / 20000));
     for (vtkIdType b = 0; b < blocks && !this->CheckAbort(); ++b)
@@ -389,35 +379,75 @@ int vtkDTITensorEstimation::RequestData(
   {
     vtkTemplateMacro(run(static_cast<const VTK_TT*>(contiguous->GetVoidPointer(0))));
   }
-  std::array<vtkIdType, 4> total{ { 0, 0, 0, 0 } };
-  vtkIdType empty = 0;
+  vtkIdType failed = 0, empty = 0;
   for (Local& local : locals)
   {
-    empty += local.empty;
     fit::Fitter::DeleteWorkspace(local.workspace);
     local.workspace = nullptr;
-    for (int k = 0; k < 4; ++k)
-      total[k] += local.counts[k];
+    failed += local.counts[static_cast<int>(fit::Status::Failed)];
+    empty += local.empty;
   }
   if (!ran)
   {
     vtkErrorMacro("The DWI array '" << dwi->GetName() << "' is of type "
                                     << dwi->GetDataTypeAsString() << ", expected numbers.");
+    return false;
+  }
+  // Voxels of zeros only are the background that scanners and Slicer write outside the head:
+  // FitStatus 3 like the others, but no warning (every such file would give one).
+  if (failed - empty > 0 && !this->GetAbortExecute())
+  {
+    vtkWarningMacro(<< failed - empty << " of " << n << " voxels have no usable signal (<= 0, "
+                    << "NaN or Inf, not all 0): their tensors are 0 (FitStatus = 3).");
+  }
+  return true;
+}
+
+int vtkDTITensorEstimation::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* data = vtkDataSet::GetData(inputVector[0], 0);
+  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  vtkImageData* input = vtkImageData::SafeDownCast(data);
+  this->SchemeInformation.clear();
+  if (!input || !output)
+  {
+    vtkErrorMacro("Expected a vtkImageData input (a DWI volume), got "
+      << (data ? data->GetClassName() : "nothing") << ".");
     return 0;
   }
+  output->CopyStructure(input);
+  output->GetFieldData()->ShallowCopy(input->GetFieldData());
+  vtkDataArray* dwi = this->SelectDWI(inputVector, input);
+  fit::Fitter fitter;
+  std::vector<int> b0Volumes;
+  vtkDataArray* mask = nullptr;
+  if (!dwi || !this->PrepareFit(input, dwi, fitter, b0Volumes) || !this->SelectMask(input, mask))
+    return 0;
+  const vtkIdType n = input->GetNumberOfPoints();
+  Outputs out;
+  std::string error;
+  if (!AllocateOutputs(output->GetPointData(), n, this->ComputeFA, this->ComputeMD, mask, out,
+        error))
+  {
+    vtkErrorMacro("Cannot estimate tensors for " << n << " voxels: " << error << ".");
+    return 0;
+  }
+  // The mask read once into bytes (vtkDataArray::GetComponent is not thread-safe for every
+  // array kind): 1 where the mask is non-zero.
+  std::vector<unsigned char> inside;
+  if (mask)
+  {
+    inside.resize(static_cast<std::size_t>(n));
+    for (vtkIdType i = 0; i < n; ++i)
+      inside[i] = mask->GetComponent(i, 0) != 0.0 ? 1 : 0;
+  }
+  if (!this->FitVoxels(dwi, fitter, mask ? inside.data() : nullptr, b0Volumes, out))
+    return 0;
   if (this->GetAbortExecute())
   {
     // Aborted by the user: an empty output rather than half-fitted arrays, and no error.
     output->Initialize();
-    return 1;
-  }
-  // Voxels of zeros only are the background that scanners and Slicer write outside the head:
-  // FitStatus 3 like the others, but no warning (every such file would give one).
-  const vtkIdType unusable = total[static_cast<int>(fit::Status::Failed)] - empty;
-  if (unusable > 0)
-  {
-    vtkWarningMacro(<< unusable << " of " << n << " voxels have no usable signal (<= 0, NaN or "
-                    << "Inf, not all 0): their tensors are 0 (FitStatus = 3).");
   }
   return 1;
 }

@@ -25,9 +25,18 @@
 #include <vtkImageAlgorithm.h>
 
 #include <string>
+#include <vector>
 
 class vtkDataArray;
 class vtkImageData;
+struct vtkDTITensorEstimationOutputs;
+namespace dti
+{
+namespace fit
+{
+class Fitter;
+}
+}
 
 class DTIFIBERSFILTERS_EXPORT vtkDTITensorEstimation : public vtkImageAlgorithm
 {
@@ -106,6 +115,20 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /// The DWI array (input array 0, else the active scalars), one tuple per point; null after
+  /// an error.
+  vtkDataArray* SelectDWI(vtkInformationVector** inputVector, vtkImageData* input);
+
+  /// Reads the scheme from field data and prepares `fitter` (the core's checks: enough
+  /// directions, sizes); the b = 0 volumes' indices for the S0 mask. False after an error.
+  bool PrepareFit(vtkImageData* input, vtkDataArray* dwi, dti::fit::Fitter& fitter,
+    std::vector<int>& b0Volumes);
+
+  /// Fits every voxel of `dwi` into `out`, in parallel blocks with progress and abort; warns
+  /// about unusable voxels. False after an error (a DWI array that is not numbers).
+  bool FitVoxels(vtkDataArray* dwi, const dti::fit::Fitter& fitter, const unsigned char* mask,
+    const std::vector<int>& b0Volumes, const vtkDTITensorEstimationOutputs& out);
 
   /// The MaskArray of `input`, or null when none is chosen; false (after an error) when the
   /// chosen one does not exist or is not one value per point.
