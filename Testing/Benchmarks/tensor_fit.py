@@ -25,7 +25,7 @@ Files and conventions, how the peers see the same world gradients g:
 - DIPY gets the signals and the same g (the bvec file read back with its x flip undone) and
   fits in process: TensorModel(gradient_table(bvals, g), fit_method=...).fit(data).
 - Ours: Testing/Cxx/BenchTensorFit --fit (the core in process, 1 and 2 threads, std::thread).
-Errors against the truth per voxel: |FA - FA_true|, |MD - MD_true| / MD_true, the angle of e1 to
+Errors against the truth per voxel (eigenvalues clamped at 0): |FA - FA_true|, |MD - MD_true| / MD_true, the angle of e1 to
 the true e1 (degrees, over the voxels with true cl >= 0.25 where e1 is defined); mean and 95th
 percentile. Rates: voxels / s; ours in process; MRtrix3 and Teem: (whole run - the same run on
 a 1-voxel file) so that start-up and the fixed costs drop out; DIPY: its fit() call.
@@ -198,7 +198,11 @@ def ours(build, base, voxels):
 
 
 def measures(d):
+    # Eigenvalues clamped at 0 for FA and MD, for every program alike, as DTI Tensor Measures
+    # (DTIMeasures.h) and DIPY (min_diffusivity) do: a fit with a negative eigenvalue would
+    # otherwise count an FA above 1 against whichever program does not clamp.
     w, v = np.linalg.eigh(np.nan_to_num(d))
+    w = np.maximum(w, 0)
     md = w.mean(axis=1)
     den = np.sqrt((w ** 2).sum(axis=1))
     fa = np.sqrt(1.5) * np.sqrt(((w - md[:, None]) ** 2).sum(axis=1)) / np.where(den > 0, den, 1)
