@@ -90,6 +90,40 @@ bool Reweight(const SchemeData& data, const Vector7& p, Fitter::Workspace& ws)
   return true;
 }
 
+// The fit the others start from: OLS (the pseudo-inverse when every volume is usable), or
+// for IWLS a WLS weighted by the measured S^2. Reads ws.s, ws.ok, ws.y.
+bool FirstFit(const SchemeData& data, Fitter::Workspace& ws, bool allUsable, Vector7& p)
+{
+  const auto s = Values(ws.s).array();
+  const auto ok = Values(ws.ok).array();
+  if (data.options.method == Method::IWLS)
+  {
+    // MRtrix3 dwi2tensor's default: a first WLS weighted by the measured S^2 (divided by the
+    // largest), then `iterations` reweightings by the predictions.
+    const double top = (ok > 0).select(s, 0.0).maxCoeff();
+    Values(ws.w).array() =
+      (ok > 0).select((s / top).square().max(std::numeric_limits<double>::min()), 0.0);
+    Values(ws.t).array() = Values(ws.w).array() * Values(ws.y).array();
+    if (!SolveNormal(data, ws.w.data(), ws.t.data(), p))
+      return false;
+  }
+  else if (allUsable)
+  {
+    const Eigen::Map<const Eigen::Matrix<double, 8, Eigen::Dynamic>> pinv(
+      data.pinv.data(), 8, static_cast<Eigen::Index>(data.kept.size()));
+    Eigen::Matrix<double, 8, 1> p8;
+    p8.noalias() = pinv * Values(ws.y);
+    p = p8.head<7>();
+  }
+  else
+  {
+    Values(ws.t).array() = ok * Values(ws.y).array();
+    if (!SolveNormal(data, ws.ok.data(), ws.t.data(), p))
+      return false;
+  }
+  return true;
+}
+
 // True when every principal minor of the symmetric d is >= 0 (no negative eigenvalue).
 bool PositiveSemiDefinite(const Tensor& d)
 {
@@ -278,32 +312,9 @@ void Fitter::Fit(const double* signals, Workspace& ws, Result& out) const
   if (usable < 7)
     return;
   const Method method = data.options.method;
-  Vector7 p = Vector7::Zero();
-  if (method == Method::IWLS)
-  {
-    // MRtrix3 dwi2tensor's default: a first WLS weighted by the measured S^2 (divided by the
-    // largest), then `iterations` reweightings by the predictions.
-    const double top = (ok > 0).select(s, 0.0).maxCoeff();
-    Values(ws.w).array() =
-      (ok > 0).select((s / top).square().max(std::numeric_limits<double>::min()), 0.0);
-    Values(ws.t).array() = Values(ws.w).array() * Values(ws.y).array();
-    if (!SolveNormal(data, ws.w.data(), ws.t.data(), p))
-      return;
-  }
-  else if (usable == n)
-  {
-    const Eigen::Map<const Eigen::Matrix<double, 8, Eigen::Dynamic>> pinv(
-      data.pinv.data(), 8, static_cast<Eigen::Index>(n));
-    Eigen::Matrix<double, 8, 1> p8;
-    p8.noalias() = pinv * Values(ws.y);
-    p = p8.head<7>();
-  }
-  else
-  {
-    Values(ws.t).array() = ok * Values(ws.y).array();
-    if (!SolveNormal(data, ws.ok.data(), ws.t.data(), p))
-      return;
-  }
+  Vector7 p;
+  if (!FirstFit(data, ws, usable == n, p))
+    return;
   const int reweightings = method == Method::OLS ? 0
     : method == Method::IWLS                     ? data.options.iterations
                                                  : 1;
