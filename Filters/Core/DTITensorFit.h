@@ -68,7 +68,7 @@ public:
   /// volumes, no b = 0 volume and fewer than 7 weighted ones, NaN b or direction, sizes differ.
   bool Prepare(const Scheme& scheme, const Options& options, std::string& error);
 
-  struct Workspace; ///< per-thread scratch (defined in DTITensorFit.cxx)
+  struct Workspace; ///< per-thread scratch (defined in the private DTITensorFitData.h)
   static Workspace* NewWorkspace();
   static void DeleteWorkspace(Workspace* w);
 
