@@ -16,6 +16,8 @@
 #                                        and docs/spiral-curl-sampling.png
 #   ./scripts/benchmark.sh tractogram -> docs/tractogram-formats.md speed and memory table
 #   ./scripts/benchmark.sh nifti      -> docs/nifti-tensors.md speed and memory table
+#   ./scripts/benchmark.sh tensor-fit -> docs/tensor-fitting.md error against run time (tables;
+#                                        --plot TABLE PNG draws the figure)
 #   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
 #   ./scripts/benchmark.sh shadow-map -> docs/rendering.md shadow map size table (printed) and
 #                                        docs/shadow-map-accuracy.png
@@ -63,9 +65,13 @@ case "$which" in
     # docs/tractogram-formats.md: 1M streamlines x 100 points (1.2 GB .tck) read by the reader,
     # nibabel and MRtrix3 (--quick: 100k); the peers are installed by common.sh.
     /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/tractogram_io.py" --plugin "$(dti_plugin)" "$@" ;;
+  tensor-fit)
+    # docs/tensor-fitting.md: DTI Tensor Estimation's core against MRtrix3 dwi2tensor, Teem tend
+    # estim and DIPY TensorModel on synthetic DWI with known tensors (--full: 100k voxels).
+    /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/tensor_fit.py" --build "$DTI_BUILD" "$@" ;;
   nifti)
     # docs/nifti-tensors.md: DTI Nifti Reader against nibabel on a 4.4M-voxel tensor volume.
     /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/nifti_reader.py" --build "$DTI_BUILD" "$@" ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
-  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|rendering|shadow-map [arguments]" >&2; exit 2 ;;
+  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|tensor-fit|rendering|shadow-map [arguments]" >&2; exit 2 ;;
 esac
