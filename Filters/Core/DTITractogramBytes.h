@@ -1,5 +1,6 @@
 // DTITractogramBytes.h: the byte-level helpers that the .tck/.tsf (DTITck.cxx) and .trk
-// (DTITrk.cxx) readers and writers share; private to the core (not part of the contract).
+// (DTITrk.cxx) readers and writers share, and the buffered output file that the .trx zip writer
+// (DTIZip.cxx) uses too; private to the core (not part of the contract).
 //
 // Files are read from a mapping (DTIMappedFile.h) at any byte offset, so values are loaded with
 // memcpy (no unaligned pointer casts) and swapped when the file's byte order is not the host's.
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <sys/types.h> // off_t, fseeko
 #include <vector>
 
 namespace dti
@@ -141,10 +143,28 @@ public:
     return !this->Failed;
   }
   bool Write(const std::string& text) { return this->Write(text.data(), text.size()); }
+  /// Overwrites `bytes` at `offset` (already written), then goes on at `end` (a header field
+  /// known only after its data, such as a zip entry's CRC).
+  bool PatchAt(std::uint64_t offset, const void* data, std::size_t bytes, std::uint64_t end)
+  {
+    if (this->Failed)
+      return false;
+    if (std::fflush(this->File) != 0 ||
+      fseeko(this->File, static_cast<off_t>(offset), SEEK_SET) != 0 ||
+      std::fwrite(data, 1, bytes, this->File) != bytes ||
+      fseeko(this->File, static_cast<off_t>(end), SEEK_SET) != 0)
+    {
+      this->Failed = true;
+      this->Why = std::strerror(errno);
+    }
+    return !this->Failed;
+  }
+  /// "cannot write PATH: why" for the first failure.
+  std::string Error() const { return "cannot write " + this->Path + ": " + this->Why; }
   /// Closes the file; false with `error` when any write or the close failed (disk full).
   bool Close(std::string& error)
   {
-    const bool closed = std::fclose(this->File) == 0;
+    const bool closed = this->File && std::fclose(this->File) == 0;
     this->File = nullptr;
     if (this->Failed || !closed)
     {

@@ -393,30 +393,17 @@ bool Inflate(const unsigned char* data, const Entry& entry, const std::string& n
   return true;
 }
 
-Writer::~Writer()
-{
-  if (this->File)
-    std::fclose(this->File);
-}
-
 bool Writer::Open(const std::string& path, std::string& error)
 {
   this->Path = path;
-  this->File = std::fopen(path.c_str(), "wb");
-  if (!this->File)
-  {
-    error = "cannot write " + path + ": " + std::strerror(errno);
-    return false;
-  }
-  std::setvbuf(this->File, nullptr, _IOFBF, 1 << 20);
-  return true;
+  return this->File.Open(path, error);
 }
 
 bool Writer::Put(const void* data, std::size_t size, std::string& error)
 {
-  if (size && std::fwrite(data, 1, size, this->File) != size)
+  if (!this->File.Write(data, size))
   {
-    error = "cannot write " + this->Path + ": " + std::strerror(errno);
+    error = this->File.Error();
     return false;
   }
   this->Offset += size;
@@ -473,12 +460,9 @@ bool Writer::End(std::string& error)
   entry.crc = this->Crc;
   unsigned char crc[4];
   Put32(crc, this->Crc);
-  if (std::fflush(this->File) != 0 ||
-    fseeko(this->File, static_cast<off_t>(this->CrcOffset), SEEK_SET) != 0 ||
-    std::fwrite(crc, 1, 4, this->File) != 4 ||
-    fseeko(this->File, static_cast<off_t>(this->Offset), SEEK_SET) != 0)
+  if (!this->File.PatchAt(this->CrcOffset, crc, 4, this->Offset))
   {
-    error = "cannot write " + this->Path + ": " + std::strerror(errno);
+    error = this->File.Error();
     return false;
   }
   return true;
@@ -563,14 +547,7 @@ bool Writer::Finish(std::string& error)
   Put32(end + 16, std::min<std::uint64_t>(directoryOffset, Max32));
   if (!this->Put(end, EndSize, error))
     return false;
-  const int closed = std::fclose(this->File);
-  this->File = nullptr;
-  if (closed != 0)
-  {
-    error = "cannot write " + this->Path + ": " + std::strerror(errno);
-    return false;
-  }
-  return true;
+  return this->File.Close(error);
 }
 } // namespace zip
 } // namespace dti

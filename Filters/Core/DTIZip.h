@@ -14,6 +14,7 @@
 #pragma once
 
 #include "DTIColumn.h"
+#include "DTITractogramBytes.h" // OutputFile
 
 #include <cstddef>
 #include <cstdint>
@@ -58,7 +59,6 @@ public:
   Writer() = default;
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
-  ~Writer();
 
   bool Open(const std::string& path, std::string& error);
   /// Starts entry `name` of exactly `size` bytes.
@@ -71,7 +71,7 @@ private:
   bool Put(const void* data, std::size_t size, std::string& error);
   bool PutCentral(std::string& error);
 
-  std::FILE* File = nullptr;
+  tractbytes::OutputFile File;
   std::string Path;
   std::vector<Entry> Entries; ///< dataOffset here: the local header's offset
   std::uint64_t Offset = 0;   ///< bytes written so far

@@ -26,9 +26,7 @@ import nibabel as nib
 import dtitest
 import niftitest as nt
 from dtitest import check, check_close
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 simple = dtitest.load_plugin()
 work = nt.temp_dir("NiftiTensors")
@@ -290,21 +288,10 @@ seed_ijk = np.argwhere(good & interior & (mrtrix_fa > 0.25))
 seeds = (seed_ijk @ affine[:3, :3].T) + affine[:3, 3]
 
 
-def seed_source(points):
-    data = vtkPolyData()
-    p = vtkPoints()
-    p.SetDataTypeToDouble()
-    p.SetData(numpy_to_vtk(np.ascontiguousarray(points), deep=1))
-    data.SetPoints(p)
-    source = simple.PVTrivialProducer()
-    source.GetClientSideObject().SetOutput(data)
-    return source
-
-
 def track(name):
     """{seed id: fiber points (world mm)} from the file's tensors and the shared seeds."""
     reader = simple.DTINiftiReader(FileName=path(name), **dict(CASES_BY_NAME[name]))
-    tracking = simple.DTIFiberTracking(Input=reader, SeedSource=seed_source(seeds),
+    tracking = simple.DTIFiberTracking(Input=reader, SeedSource=dtitest.seed_source(seeds),
                                        MaskArray="Mask", OutputPrecision=1)
     out = dtitest.fetch(tracking)
     pts = vtk_to_numpy(out.GetPoints().GetData()) if out.GetNumberOfPoints() else None

@@ -17,9 +17,7 @@ import os
 
 import nibabel
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 import dtitest
 import nrrdtest
@@ -90,21 +88,10 @@ k, j, i = np.meshgrid(np.arange(nz), np.arange(ny), np.arange(nx), indexing="ij"
 seeds = t + (np.stack([i.ravel(), j.ravel(), k.ravel()], 1) * spacing) @ R.T
 
 
-def seed_source(points):
-    data = vtkPolyData()
-    p = vtkPoints()
-    p.SetDataTypeToDouble()
-    p.SetData(numpy_to_vtk(np.ascontiguousarray(points), deep=1))
-    data.SetPoints(p)
-    source = simple.PVTrivialProducer()
-    source.GetClientSideObject().SetOutput(data)
-    return source
-
-
 def track(path, points, **properties):
     """{seed id: fiber points}, {rejection reason: seeds} for the NRRD file and seeds."""
     reader = simple.DTINrrdReader(FileName=path)
-    tracking = simple.DTIFiberTracking(Input=reader, SeedSource=seed_source(points),
+    tracking = simple.DTIFiberTracking(Input=reader, SeedSource=dtitest.seed_source(points),
                                        **properties)
     if "OutputPrecision" in tracking.ListProperties():  # builds before 1fc0777: always double
         tracking.OutputPrecision = 1

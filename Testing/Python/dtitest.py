@@ -45,6 +45,22 @@ def fetch(proxy):
     return servermanager.Fetch(proxy)
 
 
+def seed_source(points):
+    """A source proxy of the world points (n, 3) as a vtkPolyData, for a filter's SeedSource."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+
+    data = vtkPolyData()
+    p = vtkPoints()
+    p.SetDataTypeToDouble()
+    p.SetData(numpy_to_vtk(np.ascontiguousarray(points, dtype=float), deep=1))
+    data.SetPoints(p)
+    source = simple.PVTrivialProducer()
+    source.GetClientSideObject().SetOutput(data)
+    return source
+
+
 def point_array(data, name):
     """A point array of `data` as a numpy array; fails the test when absent."""
     array = data.GetPointData().GetArray(name)
