@@ -10,6 +10,7 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTINiftiReader
     vtkDTISpiralCurl
     vtkDTITensorEstimation
+    vtkDTITractProfile
   PRIVATE_HEADERS
     vtkDTIParallel.h
     vtkDTIMemoryBudget.h
