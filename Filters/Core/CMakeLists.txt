@@ -20,5 +20,8 @@ if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   if (CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
     set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/DTISpiralCurlWarmStepFma.cxx"
       PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=fast")
+    # The tensor fit's batched kernel (DTITensorFitLanes.h) is built for AVX2 + FMA only.
+    set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/DTITensorFitLanesAvx2.cxx"
+      PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=fast;-fno-math-errno")
   endif ()
 endif ()

@@ -26,9 +26,8 @@ namespace fit
 namespace
 {
 // Relative singular value (of the scaled design) below which a scheme does not determine the
-// tensor, and relative Cholesky pivot below which one voxel's usable volumes do not.
+// tensor (kPivotTolerance, DTITensorFitData.h, is the same for one voxel's usable volumes).
 constexpr double kRankTolerance = 1e-10;
-constexpr double kPivotTolerance = 1e-13;
 
 using Row = Eigen::Matrix<double, 1, 7>;
 
@@ -124,15 +123,6 @@ bool FirstFit(const SchemeData& data, Fitter::Workspace& ws, bool allUsable, Vec
   return true;
 }
 
-// True when every principal minor of the symmetric d is >= 0 (no negative eigenvalue).
-bool PositiveSemiDefinite(const Tensor& d)
-{
-  const double m01 = d(0, 0) * d(1, 1) - d(0, 1) * d(0, 1);
-  const double m02 = d(0, 0) * d(2, 2) - d(0, 2) * d(0, 2);
-  const double m12 = d(1, 1) * d(2, 2) - d(1, 2) * d(1, 2);
-  return d(0, 0) >= 0 && d(1, 1) >= 0 && d(2, 2) >= 0 && m01 >= 0 && m02 >= 0 && m12 >= 0 &&
-    d.determinant() >= 0;
-}
 // The volumes to fit (b0 and b <= maximumB) and their design rows (unscaled), the weighted
 // ones also in `weighted`; b scaled by |g|^2. False with `error` on a NaN b or direction.
 bool KeepVolumes(const Scheme& scheme, SchemeData& data, std::vector<Row>& rows,
@@ -338,9 +328,7 @@ void Fitter::Fit(const double* signals, Workspace& ws, Result& out) const
   if (!(s0 > 0) || !std::isfinite(s0))
     return;
   const double sum = (ok > 0).select((Values(ws.f).array() - s).square(), 0.0).sum();
-  const double k = 1.0 / data.bScale;
-  Tensor d;
-  d << p[0] * k, p[3] * k, p[4] * k, p[3] * k, p[1] * k, p[5] * k, p[4] * k, p[5] * k, p[2] * k;
+  const Tensor d = TensorOf(p.data(), data.bScale);
   out.d = d;
   out.s0 = s0;
   out.residual = std::sqrt(sum / static_cast<double>(usable)) / s0;

@@ -10,6 +10,7 @@
 
 #include "DTITensor.h"
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -48,6 +49,9 @@ struct Options
   double b0Threshold = 10.0;   ///< s/mm^2: volumes at or below are b = 0
   double maximumB = 0.0;       ///< s/mm^2, 0: all shells; else volumes with b > this are left out
   int nllsIterations = 50;     ///< NLLS: Levenberg-Marquardt iterations at most
+  /// FitBatch: one voxel at a time (Fit) even where the CPU has AVX2 and FMA, for the same bits
+  /// on every CPU (the AVX2 kernel's differ from Fit's in the last bits).
+  bool portableKernel = false;
 };
 
 struct Result
@@ -74,6 +78,16 @@ public:
 
   /// Fits one voxel's `signals` (one per volume of the scheme, any order of volumes, as given).
   void Fit(const double* signals, Workspace& w, Result& out) const;
+
+  /// Fits `count` voxels, voxel v's signals at signals + v * VolumeCount(), into out[v]. Where
+  /// the CPU has AVX2 and FMA, OLS, WLS and IWLS run 4 voxels at once, vectorised across them
+  /// (DTITensorFitLanes.h); NLLS, voxels with an unusable signal or a singular fit, and other
+  /// CPUs go through Fit. A voxel's result depends on its signals only (not on `count` or its
+  /// place in the batch) and equals Fit's to rounding (~1e-13 relative).
+  void FitBatch(const double* signals, std::size_t count, Workspace& w, Result* out) const;
+
+  /// "avx2-fma" or "one voxel a call": how FitBatch fits with these options on this CPU.
+  std::string BatchKernel() const;
 
   /// One line for the user: volumes used, shells, b scaled by |g|^2 or not, b0 count.
   std::string DescribeScheme() const;

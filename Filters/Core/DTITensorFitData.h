@@ -9,6 +9,7 @@
 #include "DTITensorFit.h"
 
 #include <Eigen/Core>
+#include <Eigen/LU> // determinant
 
 #include <cmath>
 #include <vector>
@@ -50,6 +51,7 @@ struct Fitter::Workspace
   std::vector<double> f;       ///< model signal (or its log), per kept volume
   std::vector<double> ok;      ///< 1 where the signal is usable (> 0, finite), else 0
   std::vector<double> t;       ///< scratch, per kept volume
+  std::vector<double> lanes;   ///< the batched fit's scratch (DTITensorFitLanes.h), 5 n kLanes
   void Size(std::size_t n)
   {
     if (y.size() != n)
@@ -59,6 +61,28 @@ struct Fitter::Workspace
     }
   }
 };
+
+/// True when every principal minor of the symmetric d is >= 0 (no negative eigenvalue).
+inline bool PositiveSemiDefinite(const Tensor& d)
+{
+  const double m01 = d(0, 0) * d(1, 1) - d(0, 1) * d(0, 1);
+  const double m02 = d(0, 0) * d(2, 2) - d(0, 2) * d(0, 2);
+  const double m12 = d(1, 1) * d(2, 2) - d(1, 2) * d(1, 2);
+  return d(0, 0) >= 0 && d(1, 1) >= 0 && d(2, 2) >= 0 && m01 >= 0 && m02 >= 0 && m12 >= 0 &&
+    d.determinant() >= 0;
+}
+
+/// The tensor (mm^2/s) of the parameters p (scaled by bScale).
+inline Tensor TensorOf(const double* p, double bScale)
+{
+  const double k = 1.0 / bScale;
+  Tensor d;
+  d << p[0] * k, p[3] * k, p[4] * k, p[3] * k, p[1] * k, p[5] * k, p[4] * k, p[5] * k, p[2] * k;
+  return d;
+}
+
+/// Relative Cholesky pivot below which one voxel's usable volumes do not determine the fit.
+constexpr double kPivotTolerance = 1e-13;
 
 /// Levenberg-Marquardt on the signal from the start `p` (DTITensorFitNlls.cxx). Uses the
 /// volumes with w > 0 (finite signals). False when no step could be evaluated (p unchanged).

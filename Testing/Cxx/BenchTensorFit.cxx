@@ -30,29 +30,37 @@ using dti::fit::Method;
 
 const char* kNames[] = { "OLS", "WLS", "IWLS", "NLLS" };
 
-// Fits voxels [0, count) on `threads` threads; out (8 per voxel) may be null. Seconds taken.
+// Fits voxels [0, count) on `threads` threads, by FitBatch (256 voxels a call, as the filter
+// does) or by Fit one voxel at a time; out (8 per voxel) may be null. Seconds taken.
 double FitAll(const Fitter& fitter, const double* signals, std::size_t count, int threads,
-  double* out)
+  double* out, bool batched = true)
 {
   const std::size_t volumes = fitter.VolumeCount();
+  constexpr std::size_t kChunk = 256;
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t)
     pool.emplace_back([&, t] {
       Fitter::Workspace* w = Fitter::NewWorkspace();
       const std::size_t begin = count * t / threads, end = count * (t + 1) / threads;
-      dti::fit::Result r;
+      std::vector<dti::fit::Result> results(kChunk);
       double sink = 0;
-      for (std::size_t v = begin; v < end; ++v)
+      for (std::size_t first = begin; first < end; first += kChunk)
       {
-        fitter.Fit(signals + v * volumes, *w, r);
-        if (out)
+        const std::size_t size = std::min(kChunk, end - first);
+        if (batched)
+          fitter.FitBatch(signals + first * volumes, size, *w, results.data());
+        else
+          for (std::size_t v = 0; v < size; ++v)
+            fitter.Fit(signals + (first + v) * volumes, *w, results[v]);
+        for (std::size_t v = 0; v < size && out; ++v)
         {
-          double* o = out + 8 * v;
+          const dti::fit::Result& r = results[v];
+          double* o = out + 8 * (first + v);
           o[0] = r.d(0, 0), o[1] = r.d(0, 1), o[2] = r.d(0, 2), o[3] = r.d(1, 1);
           o[4] = r.d(1, 2), o[5] = r.d(2, 2), o[6] = r.s0, o[7] = static_cast<int>(r.status);
         }
-        sink += r.d(0, 0);
+        sink += results[0].d(0, 0);
       }
       if (sink == 12345.678) // keeps the fits from being optimised away
         std::puts("");
@@ -142,9 +150,16 @@ int main(int argc, char** argv)
       signals[v * volumes + i] = std::hypot(s + normal(random), normal(random));
     }
   }
-  std::printf("%zu voxels, %d directions, b = %g, 1 b = 0 volume, SNR 20; best of %d runs\n\n",
-    voxels, directions, bValue, repeats);
-  std::printf("| method | 1 thread (voxels/s) | 2 threads (voxels/s) |\n|---|---|---|\n");
+  std::printf("%zu voxels, %d directions, b = %g, 1 b = 0 volume, SNR 20; best of %d runs; "
+              "FitBatch kernel %s\n\n",
+    voxels, directions, bValue, repeats, [&] {
+      Fitter f;
+      std::string e;
+      f.Prepare(scheme, dti::fit::Options(), e);
+      return f.BatchKernel();
+    }().c_str());
+  std::printf("| method | 1 thread (voxels/s) | 2 threads (voxels/s) | 1 thread, Fit one voxel a "
+              "call |\n|---|---|---|---|\n");
   for (int m = 0; m < 4; ++m)
   {
     dti::fit::Options options;
@@ -156,12 +171,12 @@ int main(int argc, char** argv)
       std::fprintf(stderr, "%s\n", error.c_str());
       return 1;
     }
-    double rate[2] = { 0, 0 };
-    for (int t = 1; t <= 2; ++t)
-      for (int r = 0; r < repeats; ++r)
-        rate[t - 1] = std::max(rate[t - 1], voxels / FitAll(fitter, signals.data(), voxels, t,
-                                                        nullptr));
-    std::printf("| %s | %.3g | %.3g |\n", kNames[m], rate[0], rate[1]);
+    double rate[3] = { 0, 0, 0 };
+    for (int r = 0; r < repeats; ++r)
+      for (int t = 0; t < 3; ++t)
+        rate[t] = std::max(rate[t],
+          voxels / FitAll(fitter, signals.data(), voxels, t == 1 ? 2 : 1, nullptr, t < 2));
+    std::printf("| %s | %.3g | %.3g | %.3g |\n", kNames[m], rate[0], rate[1], rate[2]);
   }
   return 0;
 }

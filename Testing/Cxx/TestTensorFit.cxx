@@ -3,6 +3,7 @@
 #include "DTIEigenSystem.h"
 #include "DTIMeasures.h"
 #include "DTITensorFit.h"
+#include "TensorFitSignals.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -30,64 +31,6 @@ const char* Name(Method m)
 {
   static const char* names[] = { "OLS", "WLS", "IWLS", "NLLS" };
   return names[static_cast<int>(m)];
-}
-
-// n directions spread over a half sphere (Fibonacci lattice), unit length.
-std::vector<Vector3> Directions(int n)
-{
-  std::vector<Vector3> g;
-  const double golden = M_PI * (3 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i)
-  {
-    const double z = 1 - (i + 0.5) / n; // (0, 1]: one hemisphere
-    const double r = std::sqrt(1 - z * z);
-    g.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
-  }
-  return g;
-}
-
-// b0Count b = 0 volumes, then every shell with the same n directions.
-Scheme MakeScheme(int b0Count, int n, std::vector<double> shells)
-{
-  Scheme s;
-  for (int i = 0; i < b0Count; ++i)
-  {
-    s.bValues.push_back(0);
-    s.directions.push_back(Vector3::Zero());
-  }
-  for (double b : shells)
-    for (const Vector3& g : Directions(n))
-    {
-      s.bValues.push_back(b);
-      s.directions.push_back(g);
-    }
-  return s;
-}
-
-// The noise-free signals; a b at or below `b0` counts as 0 (as the fitter is told).
-std::vector<double> Signals(const Scheme& s, const Tensor& d, double s0, double b0 = 10)
-{
-  std::vector<double> out;
-  for (std::size_t i = 0; i < s.bValues.size(); ++i)
-  {
-    const double b = s.bValues[i] <= b0 ? 0 : s.bValues[i];
-    if (b == 0)
-    {
-      out.push_back(s0); // whatever the direction (a b = 0 volume's may be NaN)
-      continue;
-    }
-    const Vector3 g = s.directions[i];
-    const double norm2 = g.squaredNorm();
-    const Vector3 u = norm2 > 0 ? Vector3(g / std::sqrt(norm2)) : Vector3::UnitX();
-    out.push_back(s0 * std::exp(-b * norm2 * u.dot(d * u)));
-  }
-  return out;
-}
-
-Tensor Rotated(const Vector3& lambda, const Vector3& axis, double angle)
-{
-  const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-  return r * lambda.asDiagonal() * r.transpose();
 }
 
 Result FitOne(const Scheme& s, const Options& o, const std::vector<double>& signals)
