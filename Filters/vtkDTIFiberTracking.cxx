@@ -3,6 +3,7 @@
 #include "DTIEigenSystem.h"
 #include "DTIMeasures.h"
 #include "DTIRandom.h"
+#include "DTIRegion.h"
 #include "DTITensorField.h"
 #include "DTITracker.h"
 #include "vtkDTIFiberOutput.h"
@@ -155,6 +156,9 @@ vtkDTIFiberTracking::vtkDTIFiberTracking()
 vtkDTIFiberTracking::~vtkDTIFiberTracking()
 {
   this->SetMaskArray(nullptr);
+  this->SetIncludeRegion(nullptr);
+  this->SetExcludeRegion(nullptr);
+  this->SetEndRegion(nullptr);
 }
 
 void vtkDTIFiberTracking::SetSourceConnection(vtkAlgorithmOutput* output)
@@ -265,7 +269,12 @@ int vtkDTIFiberTracking::RequestData(
     if (!this->MakeSeeds(image, source, grid, seeds))
       return 1;
     const bool requested = outInfo->Has(REQUEST_TENSORS()) && outInfo->Get(REQUEST_TENSORS());
-    const dti::TrackingParameters p = this->Parameters(grid, requested);
+    dti::RegionSet regions;
+    if (!this->MakeRegions(regions))
+      return 1;
+    dti::TrackingParameters p = this->Parameters(grid, requested);
+    p.regions = &regions;
+    p.regionsOnFloatPoints = this->OutputPrecision == SINGLE_PRECISION;
     dtivtk::FiberOutputOptions options;
     options.doublePrecision = this->OutputPrecision == DOUBLE_PRECISION;
     options.tensors = p.recordTensors;

@@ -29,6 +29,13 @@
  * names in the field array TerminationReasonNames). Field data: TrackingTime (s), NumberOfSeeds,
  * RejectedSeeds (by reason), NumberOfSteps, and for the adaptive method
  * AdaptiveErrorEstimate (mean and maximum accepted local error, mm).
+ *
+ * Regions of interest (optional; ParaView's Box, Sphere, Plane or Cylinder with their 3D
+ * widgets, as DTI Fiber Selection takes them; Filters/Core/DTIRegion.h): a fiber that meets the
+ * ExcludeRegion is dropped as soon as it does, its halves stop there (RejectedSeeds
+ * ExcludeRegion); one that misses the IncludeRegion, or whose ends are both outside the
+ * EndRegion, is dropped when it is complete (MissedRegion). The kept fibers are exactly those
+ * that DTI Fiber Selection with the same regions keeps from the output without regions.
  */
 #pragma once
 
@@ -39,12 +46,14 @@
 #include <chrono> // for the statistics' start time
 
 class vtkImageData;
+class vtkImplicitFunction;
 class vtkInformationIntegerKey;
 class vtkInformationIntegerRequestKey;
 namespace dti
 {
 class TensorGrid;
 struct TrackingParameters;
+struct RegionSet;
 }
 namespace dtivtk
 {
@@ -158,6 +167,16 @@ public:
   vtkGetMacro(NegativeEigenvalueTolerance, double);
   ///@}
 
+  ///@{ Regions of interest (null: none); see the class documentation.
+  void SetIncludeRegion(vtkImplicitFunction* region);
+  vtkGetObjectMacro(IncludeRegion, vtkImplicitFunction);
+  void SetExcludeRegion(vtkImplicitFunction* region);
+  vtkGetObjectMacro(ExcludeRegion, vtkImplicitFunction);
+  void SetEndRegion(vtkImplicitFunction* region);
+  vtkGetObjectMacro(EndRegion, vtkImplicitFunction);
+  ///@}
+  /// Also the regions' modification times: moving a widget re-executes the filter.
+  vtkMTimeType GetMTime() override;
   ///@{ Precision of the points and point arrays (OutputPrecisions), default single.
   vtkSetMacro(OutputPrecision, int);
   vtkGetMacro(OutputPrecision, int);
@@ -208,6 +227,7 @@ private:
     dtivtk::FiberSeeds& seeds);
   dti::TrackingParameters Parameters(const dti::TensorGrid& grid, bool tensorsRequested) const;
   bool CheckReach(const dti::TensorGrid& grid, const dti::TrackingParameters& p);
+  bool MakeRegions(dti::RegionSet& regions);
   bool Track(const dti::TensorGrid& grid, const dti::TrackingParameters& p,
     const dtivtk::FiberSeeds& seeds, dtivtk::FiberOutput& fibers);
   void WriteEigenOutputs(const dtivtk::FiberOutput& fibers, vtkPolyData* output);
@@ -218,6 +238,9 @@ private:
   bool EigenOutputs() const;
 
   char* MaskArray = nullptr;
+  vtkImplicitFunction* IncludeRegion = nullptr;
+  vtkImplicitFunction* ExcludeRegion = nullptr;
+  vtkImplicitFunction* EndRegion = nullptr;
   int SeedingMode = SEED_VOLUME;
   int SeedSliceAxis = 2;
   int SeedSliceIndex = -1;

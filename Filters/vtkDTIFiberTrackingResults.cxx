@@ -11,6 +11,7 @@
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkImplicitFunction.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -156,6 +157,8 @@ void vtkDTIFiberTracking::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "MaskArray: " << (this->MaskArray ? this->MaskArray : "(none)") << "\n";
+  for (auto* region : { this->IncludeRegion, this->ExcludeRegion, this->EndRegion })
+    os << indent << "Region: " << (region ? region->GetClassName() : "(none)") << "\n";
   os << indent << "SeedingMode: " << this->SeedingMode << " axis " << this->SeedSliceAxis
      << " index " << this->SeedSliceIndex << " per voxel " << this->SeedsPerVoxel
      << " random seed " << this->RandomSeed << "\n";

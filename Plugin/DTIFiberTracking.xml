@@ -77,6 +77,50 @@
         </Documentation>
       </StringVectorProperty>
 
+      <ProxyProperty name="IncludeRegion" label="Include Region" command="SetIncludeRegion">
+        <ProxyListDomain name="proxy_list">
+          <Proxy group="implicit_functions" name="None" />
+          <Proxy group="implicit_functions" name="Box" />
+          <Proxy group="implicit_functions" name="Sphere" />
+          <Proxy group="implicit_functions" name="Plane" />
+          <Proxy group="implicit_functions" name="Cylinder" />
+        </ProxyListDomain>
+        <Documentation>
+          Optional region of interest (Box, Sphere, Plane, Cylinder, with its 3D widget): a
+          fiber is kept only if one of its segments passes through it (a Plane: crosses it),
+          tested exactly on segments, not only at the points. Checked when the fiber is
+          complete (RejectedSeeds MissedRegion). The same rule as DTI Fiber Selection: tracking
+          with a region keeps exactly the fibers that selecting the output without it keeps.
+        </Documentation>
+      </ProxyProperty>
+      <ProxyProperty name="ExcludeRegion" label="Exclude Region" command="SetExcludeRegion">
+        <ProxyListDomain name="proxy_list">
+          <Proxy group="implicit_functions" name="None" />
+          <Proxy group="implicit_functions" name="Box" />
+          <Proxy group="implicit_functions" name="Sphere" />
+          <Proxy group="implicit_functions" name="Plane" />
+          <Proxy group="implicit_functions" name="Cylinder" />
+        </ProxyListDomain>
+        <Documentation>
+          Optional region (Box, Sphere, Plane, Cylinder): a fiber that passes through it is
+          dropped, and its tracing stops as soon as it enters (RejectedSeeds ExcludeRegion),
+          which saves the work when the region rejects most seeds.
+        </Documentation>
+      </ProxyProperty>
+      <ProxyProperty name="EndRegion" label="End Region" command="SetEndRegion">
+        <ProxyListDomain name="proxy_list">
+          <Proxy group="implicit_functions" name="None" />
+          <Proxy group="implicit_functions" name="Box" />
+          <Proxy group="implicit_functions" name="Sphere" />
+          <Proxy group="implicit_functions" name="Plane" />
+          <Proxy group="implicit_functions" name="Cylinder" />
+        </ProxyListDomain>
+        <Documentation>
+          Optional region (Box, Sphere, Cylinder, or a Plane: the side its normal points to):
+          a fiber is kept only if its first or its last point lies in it.
+        </Documentation>
+      </ProxyProperty>
+
       <IntVectorProperty name="SeedingMode" command="SetSeedingMode" number_of_elements="1"
         default_values="0">
         <EnumerationDomain name="enum">
@@ -348,6 +392,11 @@
         <Property name="SeedSliceIndex" />
         <Property name="SeedsPerVoxel" />
         <Property name="RandomSeed" />
+      </PropertyGroup>
+      <PropertyGroup label="Regions of Interest">
+        <Property name="IncludeRegion" />
+        <Property name="ExcludeRegion" />
+        <Property name="EndRegion" />
       </PropertyGroup>
       <PropertyGroup label="Integration">
         <Property name="IntegrationMethod" />

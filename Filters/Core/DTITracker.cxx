@@ -6,6 +6,7 @@
 #include "DTIFloatBits.h"
 #include "DTIMeasures.h"
 #include "DTIPrincipalDirection.h"
+#include "DTIRegion.h"
 #include "DTITensorField.h"
 #include "DTITrackerState.h" // Tracker<Field>::Probe and Half
 #include "DTITrackerSteps.h" // the schemes run: Attempt, the steps, both halves together
@@ -38,6 +39,10 @@ const char* TerminationName(Termination reason)
       return "InvalidTensor";
     case Termination::UndefinedDirection:
       return "UndefinedDirection";
+    case Termination::ExcludeRegion:
+      return "ExcludeRegion";
+    case Termination::MissedRegion:
+      return "MissedRegion";
     case Termination::None:
       break;
   }
@@ -237,6 +242,14 @@ FiberResult Tracker<Field>::Track(const Vector3& seed, FiberBuffer& buffer) cons
   }
   back.k1.dir = -s.dir;
   back.out = &buffer;
+  const bool withRegions = this->P.regions && !this->P.regions->Empty();
+  static const RegionSet noRegions;
+  RegionWalk walk(withRegions ? *this->P.regions : noRegions);
+  if (withRegions)
+  {
+    walk.Start(this->AsStored(seed));
+    back.walk = front.walk = &walk;
+  }
   // With both halves, they are traced together (TraceHalvesTogether): the forward half goes to
   // buffer.forward first and follows the backward half when that is complete.
   const bool together = this->P.backward && this->P.forward;
@@ -278,6 +291,13 @@ FiberResult Tracker<Field>::Track(const Vector3& seed, FiberBuffer& buffer) cons
   r.rejectedSteps = back.rejected + front.rejected;
   r.errorSum = back.errorSum + front.errorSum;
   r.errorMax = std::max(back.errorMax, front.errorMax);
+  if (withRegions && walk.Excluded())
+  {
+    buffer.Truncate(first);
+    r.rejection = Termination::ExcludeRegion;
+    r.pointCount = 0;
+    return r;
+  }
   if (r.pointCount < 2 || r.length < this->P.minimumLength)
   {
     buffer.Truncate(first);
@@ -285,8 +305,33 @@ FiberResult Tracker<Field>::Track(const Vector3& seed, FiberBuffer& buffer) cons
     r.pointCount = 0;
     return r;
   }
-  r.kept = true;
+  r.kept = !withRegions || this->Regions(r, buffer, &walk);
   return r;
+}
+
+template <class Field>
+Vector3 Tracker<Field>::AsStored(const Vector3& x) const
+{
+  return this->P.regionsOnFloatPoints ? Vector3(x.cast<float>().template cast<double>()) : x;
+}
+
+// The include and end regions, once the fiber is complete: false (and the fiber removed from
+// the buffer) when it missed one.
+template <class Field>
+bool Tracker<Field>::Regions(FiberResult& r, FiberBuffer& buffer, const RegionWalk* walk) const
+{
+  const double* p = buffer.points.data() + 3 * r.firstPoint;
+  const Vector3 first(p[0], p[1], p[2]);
+  p += 3 * (r.pointCount - 1);
+  const Vector3 last(p[0], p[1], p[2]);
+  if (walk->Accepts(this->AsStored(first), this->AsStored(last)))
+  {
+    return true;
+  }
+  buffer.Truncate(r.firstPoint);
+  r.rejection = Termination::MissedRegion;
+  r.pointCount = 0;
+  return false;
 }
 
 template class Tracker<TensorGrid>;

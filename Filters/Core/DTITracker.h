@@ -47,6 +47,8 @@
 namespace dti
 {
 struct PrincipalDirection;
+struct RegionSet;
+class RegionWalk;
 
 enum class Integrator : int
 {
@@ -75,9 +77,11 @@ enum class Termination : std::uint8_t
   LeftMask = 6,           ///< next point outside the mask
   InvalidTensor = 7,      ///< NaN, Inf or non-positive-definite tensor
   UndefinedDirection = 8, ///< l1 = l2: e1 is not defined (planar, isotropic or zero tensor)
+  ExcludeRegion = 9,      ///< the fiber met an exclude region (rejected while traced)
+  MissedRegion = 10,      ///< the fiber missed an include region or an end region
   None = 255              ///< internal: no termination
 };
-constexpr int kTerminationCount = 9;
+constexpr int kTerminationCount = 11;
 
 /// A short name ("LowAnisotropy", ...), for tables and the field data of the VTK filter.
 const char* TerminationName(Termination reason);
@@ -104,6 +108,14 @@ struct TrackingParameters
   double negativeTolerance = 0.01; ///< l3 < -tolerance max|l| is an invalid tensor
   bool recordTensors = false;    ///< store the interpolated tensor of every point
   bool recordFA = false;         ///< store the FA of every point
+  /// Regions of interest (DTIRegion.h), or null: a fiber that meets an exclude region is
+  /// dropped as soon as it does (its halves stop there), one that misses an include or end
+  /// region is dropped at the end; the kept fibers are exactly those dti::Select keeps from the
+  /// tracking without regions. Not owned; must outlive the tracker.
+  const RegionSet* regions = nullptr;
+  /// The regions see the points as the caller stores them: rounded to float when true (the
+  /// VTK filter's single-precision output), so that selecting its output decides alike.
+  bool regionsOnFloatPoints = false;
 };
 
 /// Per-point columns of fiber points.
@@ -168,6 +180,8 @@ private:
   Termination TraceHalf(Half& half) const;
   Termination Step(Half& half) const;
   void Commit(Half& half, double step, double remaining, const Vector3& x1, const Probe& next) const;
+  Vector3 AsStored(const Vector3& x) const;
+  bool Regions(FiberResult& r, FiberBuffer& buffer, const RegionWalk* walk) const;
   template <class Scheme>
   Termination FixedStep(Half& half, double step, double remaining) const;
   bool Control(Half& half, double& step, double remaining, double error, bool canShrink,

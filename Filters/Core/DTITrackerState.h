@@ -2,6 +2,7 @@
 // DTITrackerSteps.h).
 #pragma once
 
+#include "DTIRegion.h"
 #include "DTIStepController.h"
 #include "DTITracker.h"
 
@@ -30,5 +31,6 @@ struct Tracker<Field>::Half
   long rejected = 0;
   double errorSum = 0.0;
   double errorMax = 0.0;
+  RegionWalk* walk = nullptr; ///< the fiber's (both halves share it), or null: no regions
 };
 } // namespace dti

@@ -225,6 +225,10 @@ void Tracker<Field>::Commit(
 {
   half.t = step >= remaining ? this->P.maximumLength : half.t + step;
   half.length = half.t;
+  if (half.walk)
+  {
+    half.walk->Add(this->AsStored(half.x), this->AsStored(x1));
+  }
   half.x = x1;
   ++half.steps;
   this->Record(half.x, half.t, next, *half.out);
@@ -236,6 +240,10 @@ template <class Field>
 Termination Tracker<Field>::Step(Half& half) const
 {
   const TrackingParameters& P = this->P;
+  if (half.walk && half.walk->Excluded())
+  {
+    return Termination::ExcludeRegion; // the fiber is rejected: no use tracing on
+  }
   const double remaining = P.maximumLength - half.t;
   if (remaining <= 1e-12 * std::max(1.0, P.maximumLength))
   {
@@ -290,6 +298,10 @@ void Tracker<Field>::TraceHalvesTogether(Half& a, Half& b, Termination& endA, Te
   Probe next[2];
   for (;;)
   {
+    if (a.walk && a.walk->Excluded())
+    {
+      return; // Step ends both halves
+    }
     // Step's own tests, in its order, and full steps only.
     const double remaining[2] = { P.maximumLength - a.t, P.maximumLength - b.t };
     if (!(remaining[0] > lengthSlack) || !(remaining[1] > lengthSlack) ||

@@ -1,0 +1,49 @@
+// vtkDTIFiberTracking's regions of interest (a translation unit of its own, as
+// vtkDTIFiberTrackingResults.cxx): the implicit functions as properties, and their conversion
+// into the tracker's dti::RegionSet (vtkDTIImplicitRegions.h).
+#include "vtkDTIFiberTracking.h"
+
+#include "DTIRegion.h"
+#include "vtkDTIImplicitRegions.h"
+
+#include <vtkImplicitFunction.h>
+
+#include <algorithm>
+#include <string>
+
+void vtkDTIFiberTracking::SetIncludeRegion(vtkImplicitFunction* region)
+{
+  vtkSetObjectBodyMacro(IncludeRegion, vtkImplicitFunction, region);
+}
+
+void vtkDTIFiberTracking::SetExcludeRegion(vtkImplicitFunction* region)
+{
+  vtkSetObjectBodyMacro(ExcludeRegion, vtkImplicitFunction, region);
+}
+
+void vtkDTIFiberTracking::SetEndRegion(vtkImplicitFunction* region)
+{
+  vtkSetObjectBodyMacro(EndRegion, vtkImplicitFunction, region);
+}
+
+vtkMTimeType vtkDTIFiberTracking::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  for (vtkImplicitFunction* f : { this->IncludeRegion, this->ExcludeRegion, this->EndRegion })
+    if (f)
+      t = std::max(t, f->GetMTime());
+  return t;
+}
+
+bool vtkDTIFiberTracking::MakeRegions(dti::RegionSet& regions)
+{
+  std::string why;
+  if (!dtivtk::AddRegion(this->IncludeRegion, "IncludeRegion", regions.include, why) ||
+    !dtivtk::AddRegion(this->ExcludeRegion, "ExcludeRegion", regions.exclude, why) ||
+    !dtivtk::AddRegion(this->EndRegion, "EndRegion", regions.end, why))
+  {
+    vtkErrorMacro("Cannot track fibers: " << why << ".");
+    return false;
+  }
+  return true;
+}
