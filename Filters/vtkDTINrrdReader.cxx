@@ -55,6 +55,7 @@ using dtivtk::nrrdio::DispatchType;
 using dtivtk::nrrdio::LoadNrrd;
 using dtivtk::nrrdio::NonFiniteCounter;
 using dtivtk::nrrdio::NrrdPtr;
+using dtivtk::nrrdio::VtkTypeOf;
 
 nrrdcore::Header HeaderOf(const Nrrd* nrrd)
 {
@@ -162,33 +163,6 @@ bool MakePlan(const Nrrd* nrrd, const nrrdcore::Options& options, Plan& plan, st
     plan.isDwi = status == nrrdcore::DwiStatus::Ok;
   }
   return true;
-}
-
-int VtkTypeOf(int nrrdType)
-{
-  switch (nrrdType)
-  {
-    case nrrdTypeChar:
-      return VTK_SIGNED_CHAR;
-    case nrrdTypeUChar:
-      return VTK_UNSIGNED_CHAR;
-    case nrrdTypeShort:
-      return VTK_SHORT;
-    case nrrdTypeUShort:
-      return VTK_UNSIGNED_SHORT;
-    case nrrdTypeInt:
-      return VTK_INT;
-    case nrrdTypeUInt:
-      return VTK_UNSIGNED_INT;
-    case nrrdTypeLLong:
-      return VTK_LONG_LONG;
-    case nrrdTypeULLong:
-      return VTK_UNSIGNED_LONG_LONG;
-    case nrrdTypeFloat:
-      return VTK_FLOAT;
-    default:
-      return VTK_DOUBLE;
-  }
 }
 
 vtkSmartPointer<vtkDoubleArray> Matrix3Array(const char* name, const Eigen::Matrix3d& m)

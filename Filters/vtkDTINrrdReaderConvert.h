@@ -31,6 +31,34 @@ namespace nrrdio
 {
 namespace nrrdcore = dti::nrrd;
 
+/// The VTK type that holds a Teem sample type without loss (double for anything else).
+inline int VtkTypeOf(int nrrdType)
+{
+  switch (nrrdType)
+  {
+    case nrrdTypeChar:
+      return VTK_SIGNED_CHAR;
+    case nrrdTypeUChar:
+      return VTK_UNSIGNED_CHAR;
+    case nrrdTypeShort:
+      return VTK_SHORT;
+    case nrrdTypeUShort:
+      return VTK_UNSIGNED_SHORT;
+    case nrrdTypeInt:
+      return VTK_INT;
+    case nrrdTypeUInt:
+      return VTK_UNSIGNED_INT;
+    case nrrdTypeLLong:
+      return VTK_LONG_LONG;
+    case nrrdTypeULLong:
+      return VTK_UNSIGNED_LONG_LONG;
+    case nrrdTypeFloat:
+      return VTK_FLOAT;
+    default:
+      return VTK_DOUBLE;
+  }
+}
+
 // Where sample (voxel p = i + nx (j + ny k), component c) lies in the file's array.
 struct Addressing
 {
