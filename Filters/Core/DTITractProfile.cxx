@@ -64,8 +64,10 @@ bool ResampleFiber(const Fiber& fiber, int nodes, Point* points, double* values)
     points[k] = a + ratio * (b - a);
     if (withValues)
     {
+      // A node on a point takes that point's value alone: a NaN or Inf at the segment's other
+      // end reaches only the nodes strictly inside the segment.
       const double va = fiber.values[segment], vb = fiber.values[segment + 1];
-      values[k] = va + ratio * (vb - va);
+      values[k] = ratio == 0.0 ? va : ratio == 1.0 ? vb : va + ratio * (vb - va);
     }
   }
   return true;

@@ -311,3 +311,19 @@ TEST(TractProfile, LinearFieldGivesLinearProfile)
     EXPECT_LT(s.core.tail<2>().norm(), 1e-12) << k;
   }
 }
+
+// A NaN value at a point reaches only the nodes inside its two segments (and the node on it);
+// an Inf at the end leaves the node on the segment's other end finite (no 0 * Inf).
+TEST(TractProfile, NonFiniteValueReachesItsSegmentsOnly)
+{
+  OwnedFiber f = AlongX({ 0.0, 1.0, 2.0, 3.0, 4.0 });
+  f.values[2] = kNaN;
+  f.values[4] = std::numeric_limits<double>::infinity();
+  std::vector<Point> points(9);
+  std::vector<double> values(9);
+  ASSERT_TRUE(ResampleFiber(f.View(), 9, points.data(), values.data()));
+  const bool finite[9] = { true, true, true, false, false, false, true, false, false };
+  for (int k = 0; k < 9; ++k)
+    EXPECT_EQ(std::isfinite(values[k]), finite[k]) << k;
+  EXPECT_EQ(values[6], 7.0); // on the point x = 3, beside the Inf segment
+}

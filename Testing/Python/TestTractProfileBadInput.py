@@ -1,0 +1,105 @@
+"""DTI Tract Profile on bad input: no fibers, missing, multi-component and cell arrays (each
+error names what is wrong), fibers that cannot be resampled (skipped, counted, the profile of the
+rest unchanged), NaN and Inf values (left out per node, NaN statistics and a warning where no
+fiber has a value), absurd NumberOfNodes (clamped) and a NaN orientation point."""
+import numpy as np
+
+import dtitest
+import profiletest as pt
+from dtitest import CapturedErrors, check, check_close
+from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+simple = dtitest.load_plugin()
+
+
+def straight(i, n=6):
+    x = np.linspace(0.0, 10.0, n)
+    return np.c_[x, np.full(n, 0.5 * (i % 3)), np.full(n, 0.5 * (i // 3))]
+
+
+def run(data, **properties):
+    """The profile's table, the core fiber and what VTK printed."""
+    with CapturedErrors() as log:
+        profile = simple.DTITractProfile(Input=pt.producer(data), **properties)
+        table = pt.table(profile)
+        core = pt.core_fiber(profile)
+    return profile, table, core, log.text
+
+
+def expect_error(what, data, text, **properties):
+    profile, table, core, log = run(data, **properties)
+    check("ERR" in log and text in log and not table and core.GetNumberOfPoints() == 0,
+          "%s: error mentions %r, empty outputs" % (what, text))
+    simple.Delete(profile)
+
+
+good = [straight(i) for i in range(6)]
+values = [3.0 * f[:, 0] + 1.0 for f in good]
+
+# No fibers.
+expect_error("empty input", vtkPolyData(), "no fibers", Scalars=["POINTS", "V"])
+vertices = vtkPolyData()
+vertices.ShallowCopy(pt.polydata_of(good, {"V": values}))
+vertices.SetLines(vtkCellArray())
+expect_error("points but no lines", vertices, "no fibers", Scalars=["POINTS", "V"])
+
+# Arrays.
+data = pt.polydata_of(good, {"V": values, "W3": [np.c_[v, v, v] for v in values]})
+expect_error("missing array", data, "no point array 'Nope'", Scalars=["POINTS", "Nope"])
+expect_error("three components", data, "'W3' has 3 components", Scalars=["POINTS", "W3"])
+cell = numpy_to_vtk(np.arange(len(good), dtype=float), deep=1)
+cell.SetName("C")
+data.GetCellData().AddArray(cell)
+expect_error("cell array", data, "'C' is not a point array", Scalars=["CELLS", "C"])
+bare = pt.polydata_of(good)
+expect_error("nothing to profile", bare, "neither an 'FA' point array", Scalars=["POINTS", ""])
+
+# Fibers that cannot be resampled: skipped and counted; the rest's profile is unchanged.
+reference = run(pt.polydata_of(good, {"V": values}), Scalars=["POINTS", "V"])[1]
+nan_fiber = straight(0)
+nan_fiber[2, 1] = np.nan
+bad = [np.array([[1.0, 2.0, 3.0]]), np.tile([[4.0, 4.0, 4.0]], (3, 1)), nan_fiber]
+mixed = bad[:1] + good[:3] + bad[1:] + good[3:]
+mixed_values = [np.full(len(f), 7.0) for f in bad[:1]] + values[:3] + \
+    [np.full(len(f), 7.0) for f in bad[1:]] + values[3:]
+profile, table, core, log = run(pt.polydata_of(mixed, {"V": mixed_values}),
+                                Scalars=["POINTS", "V"])
+check(pt.field_value(profile, "SkippedFibers") == 3 and "3 of 9 fibers" in log,
+      "one-point, zero-length and NaN-point fibers skipped, counted and warned about")
+check(all(np.array_equal(table[c], reference[c]) for c in pt.COLUMNS),
+      "the profile of the rest is the profile of the good fibers alone")
+expect_error("no usable fiber", pt.polydata_of(bad, {"V": [np.ones(len(f)) for f in bad]}),
+             "None of the 3 fibers", Scalars=["POINTS", "V"])
+
+# NaN and Inf values: left out of the nodes they reach.
+holes = [v.copy() for v in values]
+holes[0][:] = np.nan  # one fiber without values
+holes[1][-1] = np.inf  # its last node has no value
+profile, table, core, log = run(pt.polydata_of(good, {"V": holes}), Scalars=["POINTS", "V"])
+check("values of 'V' are NaN or Inf" in log, "non-finite values warned about")
+last_segment = table["Position"] > 8.0  # the Inf point's segment: x from 8 to 10
+check(np.all(table["FiberCount"][~last_segment] == 5) and
+      np.all(table["FiberCount"][last_segment] == 4),
+      "FiberCount: 5 fibers with values, 4 where the Inf point's segment is")
+for column in ("Mean", "StandardDeviation", "Median", "Percentile5", "Percentile95"):
+    check(np.all(np.isfinite(table[column])), "%s finite where fibers have values" % column)
+check_close("the finite values' profile is still 3 x + 1", table["Mean"],
+            3.0 * table["Position"] + 1.0, 1e-10)
+profile, table, core, log = run(
+    pt.polydata_of(good, {"V": [np.full(len(v), np.nan) for v in values]}),
+    Scalars=["POINTS", "V"])
+check("have no finite value" in log and np.all(table["FiberCount"] == 0) and
+      np.all(np.isnan(table["Mean"])), "no finite value anywhere: NaN statistics, a warning")
+
+# Absurd parameters.
+for asked, rows in ((0, 2), (-5, 2), (10 ** 9, 10000)):
+    profile, table, core, log = run(pt.polydata_of(good, {"V": values}),
+                                    Scalars=["POINTS", "V"], NumberOfNodes=asked)
+    check(len(table["Node"]) == rows and "ERR" not in log,
+          "NumberOfNodes %d: clamped to %d rows" % (asked, rows))
+profile, table, core, log = run(pt.polydata_of(good, {"V": values}), Scalars=["POINTS", "V"],
+                                Orientation=1, OrientTowards=[np.nan, 0.0, 0.0])
+check(np.all(np.isfinite(table["Mean"])) and pt.field_value(profile, "FlippedFibers") == 0,
+      "a NaN orientation point flips nothing, the profile stays finite")
+dtitest.finish()
