@@ -18,6 +18,8 @@
 #   ./scripts/benchmark.sh nifti      -> docs/nifti-tensors.md speed and memory table
 #   ./scripts/benchmark.sh tensor-fit -> docs/tensor-fitting.md error against run time (tables;
 #                                        --plot TABLE PNG draws the figure)
+#   ./scripts/benchmark.sh tract-profile -> docs/bundles.md DTI Tract Profile timing (printed: the
+#                                        filter on all threads and on one, DIPY's afq_profile)
 #   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
 #   ./scripts/benchmark.sh shadow-map -> docs/rendering.md shadow map size table (printed) and
 #                                        docs/shadow-map-accuracy.png
@@ -72,6 +74,9 @@ case "$which" in
   nifti)
     # docs/nifti-tensors.md: DTI Nifti Reader against nibabel on a 4.4M-voxel tensor volume.
     /usr/bin/python3 "$DTI_ROOT/Testing/Benchmarks/nifti_reader.py" --build "$DTI_BUILD" "$@" ;;
+  tract-profile)
+    pvpython --dr "$DTI_ROOT/Testing/Benchmarks/tract_profile.py" \
+      --plugin "$(dti_plugin)" "$@" ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
-  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|tensor-fit|rendering|shadow-map [arguments]" >&2; exit 2 ;;
+  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|tensor-fit|tract-profile|rendering|shadow-map [arguments]" >&2; exit 2 ;;
 esac
