@@ -43,6 +43,7 @@ vtk_module_add_module(DTIFibers::Representations
     vtkDTIIlluminatedLinesRepresentation
     vtkDTILineAttributes
   PRIVATE_CLASSES
+    vtkDTILineShadowCasters
     vtkDTILineShadowMap
   SOURCES
     vtkDTIIlluminatedLinesMapperShadows.cxx # the mapper's shadow map half

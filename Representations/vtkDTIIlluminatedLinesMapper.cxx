@@ -12,6 +12,7 @@
 #include "dtiTangentColorVS.h"
 #include "dtiTangentVS.h"
 #include "vtkDTILineAttributes.h"
+#include "vtkDTILineShadowCasters.h"
 #include "vtkDTILineShadowMap.h"
 
 #include <vtkActor.h>
@@ -117,7 +118,10 @@ vtkDTIIlluminatedLinesMapper::vtkDTIIlluminatedLinesMapper()
   this->UpdateAttributeMappings();
 }
 
-vtkDTIIlluminatedLinesMapper::~vtkDTIIlluminatedLinesMapper() = default;
+vtkDTIIlluminatedLinesMapper::~vtkDTIIlluminatedLinesMapper()
+{
+  vtkDTILineShadowCasters::Remove(nullptr, this);
+}
 
 //------------------------------------------------------------------------------
 // Setters. Features rebuild shaders and buffers (Modified); parameters are uniforms or shadow
@@ -148,7 +152,6 @@ void vtkDTIIlluminatedLinesMapper::SetEnableShadows(bool on)
   {
     this->EnableShadows = on;
     this->ShadowsUnavailable = false; // let a new attempt warn again if it fails
-    this->ShadowMapValid = false;
     this->UpdateAttributeMappings();
     this->Modified();
   }
@@ -291,11 +294,12 @@ void vtkDTIIlluminatedLinesMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* 
     this->UpdateBufferObjects(ren, actor);
     this->ShadowsDrawn = this->UpdateShadowMap(ren, actor);
   }
-  else if (this->ShadowMap->GetSize() > 0)
+  else if (this->ShadowMap)
   {
-    // Shadows were switched off: give the map's memory back (12 bytes per texel).
-    this->ShadowMap->ReleaseGraphicsResources(ren->GetRenderWindow());
-    this->ShadowMapValid = false;
+    // Shadows were switched off: give the memory of a map no other caster uses back (12
+    // bytes per texel).
+    this->ShadowMap = nullptr;
+    this->DropUnusedMaps(ren);
   }
   this->Superclass::RenderPieceStart(ren, actor);
   if (this->ShadowsDrawn)
@@ -512,6 +516,7 @@ void vtkDTIIlluminatedLinesMapper::SetCameraShaderParameters(
     program->SetUniformf("dtiShadowStrength", static_cast<float>(this->ShadowStrength));
     program->SetUniformf("dtiSelfReach", this->SelfReach);
     program->SetUniformf("dtiSegmentLength", this->SegmentLength);
+    program->SetUniformi("dtiFiberIdOffset", static_cast<int>(this->FiberIdOffset));
   }
   else if (this->ShadowCode())
   {
@@ -522,8 +527,8 @@ void vtkDTIIlluminatedLinesMapper::SetCameraShaderParameters(
 
 void vtkDTIIlluminatedLinesMapper::ReleaseGraphicsResources(vtkWindow* win)
 {
-  this->ShadowMap->ReleaseGraphicsResources(win);
-  this->ShadowMapValid = false;
+  vtkDTILineShadowCasters::ReleaseGraphicsResources(win);
+  this->ShadowMap = nullptr;
   this->ShadowsUnavailable = false;
   this->Superclass::ReleaseGraphicsResources(win);
 }

@@ -8,7 +8,9 @@
  * opacity and depth peeling, hardware picking and selection, clipping planes and the depth
  * buffer (the lines composite with slices and surfaces) keep working unchanged; this class
  * only replaces the lighting code, adds tangent colouring, and renders the shadow map in a
- * pre-pass from the same vertex buffers.
+ * pre-pass from the same vertex buffers. The map is shared by every mapper of the renderer
+ * (vtkDTILineShadowCasters): one per view and light, drawn from all their lines, fiber ids
+ * made unique across them by an offset per mapper.
  *
  * Input: the output of vtkDTILineAttributes (one polyline per fiber, unshared points), with
  * "dtiTangent" when LineLighting, TangentColoring or EnableShadows is on, and "dtiFiberIds" when
@@ -33,7 +35,10 @@
 #include <vtkNew.h>
 #include <vtkOpenGLPolyDataMapper.h>
 
+#include <vtkSmartPointer.h>
+
 #include <array>
+#include <vector>
 
 class vtkDTILineShadowMap;
 class vtkOpenGLRenderWindow;
@@ -91,6 +96,8 @@ public:
   ///@{
   /// Diagnostics (tests, benchmarks): how often the shadow map was rendered, whether shadows
   /// were drawn in the last frame, and the width of the lines in the map, in texels.
+  /// Maps drawn with this mapper's lines in them (a map shared by several casters counts for
+  /// each).
   vtkGetMacro(ShadowMapRenderCount, int);
   vtkGetMacro(ShadowsDrawn, bool);
   vtkGetMacro(ShadowLineWidth, double);
@@ -131,14 +138,36 @@ private:
   void UpdateAttributeMappings();
   /// Light direction (world and view coordinates) for this frame.
   void ComputeLight(vtkRenderer* ren);
-  /// Re-renders the shadow map if something it depends on changed; false if it cannot.
+  /// Brings the view's shared shadow map of this mapper's light up to date (redrawn if any
+  /// caster or the light changed); false if it cannot.
   bool UpdateShadowMap(vtkRenderer* ren, vtkActor* actor);
+  /// A mapper whose lines are drawn into the view's shadow maps, and its matrix for one map.
+  struct ShadowCaster
+  {
+    vtkDTIIlluminatedLinesMapper* Mapper;
+    vtkActor* Actor;
+    float ModelToLight[16];
+  };
+  /// The visible, shadowed casters of the renderer (this one included, first if it is not
+  /// registered), their buffers and lights up to date; `lightsInUse` gets their lights.
+  std::vector<ShadowCaster> Casters(
+    vtkRenderer* ren, vtkActor* actor, std::vector<std::array<double, 3>>& lightsInUse);
+  /// Another mapper's buffers, brought up to date outside its own render; false if it has no
+  /// lines with ids to cast.
+  bool PrepareCaster(vtkRenderer* ren, vtkActor* actor);
+  /// Draws every caster's lines into this mapper's (shared) ShadowMap.
+  bool DrawShadowMap(vtkOpenGLRenderWindow* renWin, const std::vector<ShadowCaster>& casters,
+    int size, std::string& why);
+  /// Gives back the memory of maps whose light no shadowed caster uses any more.
+  void DropUnusedMaps(vtkRenderer* ren);
   void ShadowsFailed(const std::string& why);
   // UpdateShadowMap's stages (vtkDTIIlluminatedLinesMapperShadows.cxx):
   /// ShadowMapSize within the GL's texture limit and the memory budget (warns once each).
   int ShadowMapSizeFor(vtkOpenGLRenderWindow* renWin);
-  /// ModelToLight for the light's view of the bounding sphere (center, radius).
-  void ComputeModelToLight(vtkActor* actor, const double center[3], double radius);
+  /// Model -> light clip matrix (GL order) of `actor`'s lines for a light toward
+  /// `towardLight` looking at the bounding sphere (center, radius).
+  void ComputeModelToLight(vtkActor* actor, const double towardLight[3], const double center[3],
+    double radius, float result[16]);
   /// The lines' width in map texels (and SelfReach) for a `size` map of that sphere.
   double ShadowLineWidthFor(
     vtkRenderer* ren, vtkActor* actor, const double center[3], double radius, int size);
@@ -163,14 +192,11 @@ private:
   bool ShadowsDrawn = false;
   double ShadowLineWidth = 0;
 
-  // Shadow map state.
-  vtkNew<vtkDTILineShadowMap> ShadowMap;
+  // Shadow map state. The map is the view's, shared with the other casters of this light
+  // (vtkDTILineShadowCasters); this mapper's fibers are ids FiberIdOffset + 1 ... in it.
+  vtkSmartPointer<vtkDTILineShadowMap> ShadowMap;
+  unsigned int FiberIdOffset = 0;
   bool ShadowsUnavailable = false; // this context cannot: drawn lit without shadows
-  bool ShadowMapValid = false;
-  std::array<float, 16> MapModelToLight = {};
-  int MapSize = 0;
-  double MapLineWidth = 0;
-  vtkMTimeType MapBuffersTime = 0;
   int ShadowMapRenderCount = 0;
   int WarnedSize = 0;
   int WarnedMemorySize = 0; // the ShadowMapSize last reduced to fit the memory, with a warning

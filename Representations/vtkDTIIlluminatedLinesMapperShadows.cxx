@@ -6,7 +6,10 @@
 #include "vtkDTILineAttributes.h"
 #include "vtkDTILineShadowMap.h"
 
+#include "vtkDTILineShadowCasters.h"
+
 #include <vtkActor.h>
+#include <vtkBoundingBox.h>
 #include <vtkCamera.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -24,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace
 {
@@ -35,7 +39,7 @@ void vtkDTIIlluminatedLinesMapper::ShadowsFailed(const std::string& why)
   vtkWarningMacro(<< "Illuminated lines: drawing the lines lit, without shadows, because "
                   << why << ".");
   this->ShadowsUnavailable = true;
-  this->ShadowMapValid = false;
+  this->ShadowMap = nullptr;
   this->ShadowsDrawn = false;
   this->Modified(); // rebuild the shaders without the shadow code
 }
@@ -78,13 +82,13 @@ int vtkDTIIlluminatedLinesMapper::ShadowMapSizeFor(vtkOpenGLRenderWindow* renWin
   return size;
 }
 
-void vtkDTIIlluminatedLinesMapper::ComputeModelToLight(
-  vtkActor* actor, const double center[3], double radius)
+void vtkDTIIlluminatedLinesMapper::ComputeModelToLight(vtkActor* actor,
+  const double towardLight[3], const double center[3], double radius, float result[16])
 {
   // Model (VBO) -> light clip: world -> light, model -> world, VBO -> model (VTK may store
   // the points shifted and scaled).
   vtkNew<vtkMatrix4x4> toLight;
-  vtkDTILineShadowMap::WorldToLight(this->LightWorld, center, radius, toLight);
+  vtkDTILineShadowMap::WorldToLight(towardLight, center, radius, toLight);
   vtkMatrix4x4::Multiply4x4(toLight, actor->GetMatrix(), toLight);
   vtkOpenGLVertexBufferObject* positions = this->VBOs->GetVBO("vertexMC");
   if (positions && positions->GetCoordShiftAndScaleEnabled())
@@ -95,7 +99,7 @@ void vtkDTIIlluminatedLinesMapper::ComputeModelToLight(
   {
     for (int c = 0; c < 4; ++c)
     {
-      this->ModelToLight[4 * c + r] = static_cast<float>(toLight->GetElement(r, c));
+      result[4 * c + r] = static_cast<float>(toLight->GetElement(r, c));
     }
   }
 }
@@ -143,6 +147,85 @@ double vtkDTIIlluminatedLinesMapper::ShadowLineWidthFor(
   return width;
 }
 
+bool vtkDTIIlluminatedLinesMapper::PrepareCaster(vtkRenderer* ren, vtkActor* actor)
+{
+  // What RenderPiece does before RenderPieceStart, so that the shadow map can draw this
+  // mapper's current buffers before this mapper renders in the frame.
+  this->CurrentInput = this->GetInput();
+  if (!this->CurrentInput)
+  {
+    return false;
+  }
+  if (!this->Static)
+  {
+    this->GetInputAlgorithm()->Update();
+  }
+  if (!this->CurrentInput->GetPoints())
+  {
+    return false;
+  }
+  this->UpdateCameraShiftScale(ren, actor);
+  this->UpdateBufferObjects(ren, actor);
+  return this->VBOs->GetVBO(kFiberIdAttribute) != nullptr;
+}
+
+std::vector<vtkDTIIlluminatedLinesMapper::ShadowCaster> vtkDTIIlluminatedLinesMapper::Casters(
+  vtkRenderer* ren, vtkActor* actor, std::vector<std::array<double, 3>>& lightsInUse)
+{
+  std::vector<ShadowCaster> casters;
+  bool self = false;
+  for (const vtkDTILineShadowCasters::Caster& caster : vtkDTILineShadowCasters::CastersOf(ren))
+  {
+    vtkDTIIlluminatedLinesMapper* mapper = caster.Mapper;
+    vtkActor* other = caster.Actor;
+    if (mapper == this)
+    {
+      self = true;
+    }
+    else if (!other->GetVisibility() || !mapper->ShadowCode() || other->GetMapper() != mapper)
+    {
+      continue;
+    }
+    else
+    {
+      mapper->ComputeLight(ren);
+      if (!mapper->PrepareCaster(ren, other))
+      {
+        continue;
+      }
+    }
+    ShadowCaster c;
+    c.Mapper = mapper;
+    c.Actor = mapper == this ? actor : other;
+    casters.push_back(c);
+    lightsInUse.push_back({ mapper->LightWorld[0], mapper->LightWorld[1], mapper->LightWorld[2] });
+  }
+  if (!self) // not registered (a mapper used outside the representation): it casts alone
+  {
+    ShadowCaster c;
+    c.Mapper = this;
+    c.Actor = actor;
+    casters.push_back(c);
+    lightsInUse.push_back({ this->LightWorld[0], this->LightWorld[1], this->LightWorld[2] });
+  }
+  return casters;
+}
+
+void vtkDTIIlluminatedLinesMapper::DropUnusedMaps(vtkRenderer* ren)
+{
+  std::vector<std::array<double, 3>> lights;
+  for (const vtkDTILineShadowCasters::Caster& caster : vtkDTILineShadowCasters::CastersOf(ren))
+  {
+    if (caster.Mapper != this && caster.Mapper->ShadowCode() && caster.Actor->GetVisibility())
+    {
+      caster.Mapper->ComputeLight(ren);
+      lights.push_back({ caster.Mapper->LightWorld[0], caster.Mapper->LightWorld[1],
+        caster.Mapper->LightWorld[2] });
+    }
+  }
+  vtkDTILineShadowCasters::KeepMapsFor(ren, lights);
+}
+
 bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* actor)
 {
   auto* renWin = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
@@ -152,7 +235,6 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
     this->ShadowsFailed(why);
     return false;
   }
-  const int size = this->ShadowMapSizeFor(renWin);
   if (!this->VBOs->GetVBO(kFiberIdAttribute))
   {
     this->ShadowsFailed("the input has no \"dtiFiberIds\" array (feed the mapper through "
@@ -160,23 +242,55 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
     return false;
   }
 
-  // The map covers the bounding sphere of the lines in world coordinates.
-  double bounds[6];
-  actor->GetBounds(bounds);
-  if (!vtkMath::AreBoundsInitialized(bounds))
+  // One map per view and light: the lines of every shadowed caster in the view, whatever light
+  // lights them, inside the bounding sphere of them all (world coordinates), at the largest
+  // size any of them asks for.
+  std::vector<std::array<double, 3>> lightsInUse;
+  std::vector<ShadowCaster> casters = this->Casters(ren, actor, lightsInUse);
+  vtkBoundingBox box;
+  int size = 0;
+  for (const ShadowCaster& caster : casters)
+  {
+    double bounds[6];
+    caster.Actor->GetBounds(bounds);
+    if (vtkMath::AreBoundsInitialized(bounds))
+    {
+      box.AddBounds(bounds);
+    }
+    size = std::max(size, caster.Mapper->ShadowMapSizeFor(renWin));
+  }
+  if (!box.IsValid())
   {
     return false;
   }
-  const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
-    0.5 * (bounds[4] + bounds[5]) };
-  double radius = 0.5 *
-    std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-      (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
-      (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  double center[3];
+  box.GetCenter(center);
+  double radius = 0.5 * box.GetDiagonalLength();
   radius = radius > 0.0 ? 1.02 * radius : 1.0; // margin for the width of the lines
-  this->ComputeModelToLight(actor, center, radius);
-  const double width = this->ShadowLineWidthFor(ren, actor, center, radius, size);
-  this->ShadowLineWidth = width;
+
+  // Each caster in this light's map (its matrix, width, id offset), and what the map depends
+  // on. The widths and offsets do not depend on the light: every map of the view agrees.
+  std::vector<double> key = { static_cast<double>(size), center[0], center[1], center[2],
+    radius, this->LightWorld[0], this->LightWorld[1], this->LightWorld[2] };
+  unsigned int offset = 0;
+  for (ShadowCaster& caster : casters)
+  {
+    vtkDTIIlluminatedLinesMapper* mapper = caster.Mapper;
+    mapper->ComputeModelToLight(
+      caster.Actor, this->LightWorld, center, radius, caster.ModelToLight);
+    mapper->ShadowLineWidth = mapper->ShadowLineWidthFor(ren, caster.Actor, center, radius, size);
+    mapper->FiberIdOffset = offset;
+    offset += static_cast<unsigned int>(mapper->CurrentInput->GetNumberOfLines());
+    key.push_back(static_cast<double>(reinterpret_cast<std::uintptr_t>(mapper)));
+    key.push_back(static_cast<double>(mapper->VBOBuildTime.GetMTime()));
+    key.insert(key.end(), caster.ModelToLight, caster.ModelToLight + 16);
+    key.push_back(mapper->ShadowLineWidth);
+    key.push_back(mapper->FiberIdOffset);
+    if (mapper == this)
+    {
+      std::copy(caster.ModelToLight, caster.ModelToLight + 16, this->ModelToLight);
+    }
+  }
   this->SegmentLength = 0.0f;
   vtkDataArray* segment = this->CurrentInput->GetFieldData()->GetArray(
     vtkDTILineAttributes::SegmentLengthArrayName());
@@ -185,27 +299,43 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
     this->SegmentLength = static_cast<float>(segment->GetTuple1(0));
   }
 
-  std::array<float, 16> key;
-  std::copy(this->ModelToLight, this->ModelToLight + 16, key.begin());
-  if (this->ShadowMapValid && key == this->MapModelToLight && size == this->MapSize &&
-    width == this->MapLineWidth && this->VBOBuildTime.GetMTime() == this->MapBuffersTime)
+  vtkDTILineShadowCasters::SharedMap& shared =
+    vtkDTILineShadowCasters::MapFor(ren, this->LightWorld, lightsInUse);
+  this->ShadowMap = shared.Map;
+  if (shared.Key == key)
   {
-    return true;
+    return true; // drawn already, by this mapper or another caster
   }
-
-  vtkOpenGLIndexBufferObject* lines = this->Primitives[PrimitiveLines].IBO;
-  const int vertices = this->VBOs->GetNumberOfTuples("vertexMC");
-  if (!this->ShadowMap->Render(renWin, this->VBOs, lines, vertices, this->ModelToLight, size,
-        static_cast<float>(width), why))
+  if (!this->DrawShadowMap(renWin, casters, size, why))
   {
+    shared.Key.clear();
     this->ShadowsFailed(why);
     return false;
   }
-  ++this->ShadowMapRenderCount;
-  this->ShadowMapValid = true;
-  this->MapModelToLight = key;
-  this->MapSize = size;
-  this->MapLineWidth = width;
-  this->MapBuffersTime = this->VBOBuildTime.GetMTime();
+  shared.Key = key;
+  for (const ShadowCaster& caster : casters)
+  {
+    ++caster.Mapper->ShadowMapRenderCount;
+  }
   return true;
+}
+
+bool vtkDTIIlluminatedLinesMapper::DrawShadowMap(vtkOpenGLRenderWindow* renWin,
+  const std::vector<ShadowCaster>& casters, int size, std::string& why)
+{
+  if (!this->ShadowMap->Begin(renWin, size, why))
+  {
+    return false;
+  }
+  bool ok = true;
+  for (const ShadowCaster& caster : casters)
+  {
+    vtkDTIIlluminatedLinesMapper* mapper = caster.Mapper;
+    ok = ok &&
+      this->ShadowMap->Draw(mapper->VBOs, mapper->Primitives[PrimitiveLines].IBO,
+        mapper->VBOs->GetNumberOfTuples("vertexMC"), caster.ModelToLight,
+        static_cast<float>(mapper->ShadowLineWidth), mapper->FiberIdOffset, why);
+  }
+  this->ShadowMap->End();
+  return ok;
 }

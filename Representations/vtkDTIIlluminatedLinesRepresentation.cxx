@@ -2,6 +2,7 @@
 
 #include "vtkDTIIlluminatedLinesMapper.h"
 #include "vtkDTILineAttributes.h"
+#include "vtkDTILineShadowCasters.h"
 
 #include <vtkBoundingBox.h>
 #include <vtkCompositeDataIterator.h>
@@ -192,6 +193,8 @@ bool vtkDTIIlluminatedLinesRepresentation::AddToView(vtkView* view)
   }
   renderView->GetRenderer()->AddActor(this->Actor);
   renderView->RegisterPropForHardwareSelection(this, this->Actor);
+  // The view's shadow maps include these lines (and these lines look them up).
+  vtkDTILineShadowCasters::Add(renderView->GetRenderer(), this->Mapper, this->Actor);
   return this->Superclass::AddToView(view);
 }
 
@@ -204,6 +207,7 @@ bool vtkDTIIlluminatedLinesRepresentation::RemoveFromView(vtkView* view)
   }
   renderView->GetRenderer()->RemoveActor(this->Actor);
   renderView->UnRegisterPropForHardwareSelection(this, this->Actor);
+  vtkDTILineShadowCasters::Remove(renderView->GetRenderer(), this->Mapper);
   return this->Superclass::RemoveFromView(view);
 }
 

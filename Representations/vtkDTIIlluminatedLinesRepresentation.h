@@ -11,7 +11,9 @@
  * have the Surface representation's names and are shared with it in the XML, so the usual
  * controls drive them.
  *
- * The shadow map is computed from the lines each process renders: in builtin and
+ * The shadow maps are the view's: added to a view, the mapper joins the view renderer's casters
+ * (vtkDTILineShadowCasters), so the lines of every Illuminated Shadowed Lines representation in
+ * the view shadow each other. They hold the lines each process renders: in builtin and
  * client/server sessions that is all of them; a data-parallel render server would shadow with
  * the local lines only.
  */

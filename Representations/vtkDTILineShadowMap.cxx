@@ -37,6 +37,27 @@ std::string ShadowMapVS()
 
 vtkStandardNewMacro(vtkDTILineShadowMap);
 
+// The GL state the pass changes, saved by Begin() and restored by End().
+struct vtkDTILineShadowMap::SavedState
+{
+  explicit SavedState(vtkOpenGLState* state)
+    : Viewport(state)
+    , DepthMask(state)
+    , DepthFunc(state)
+    , ColorMask(state)
+    , DepthTest(state, GL_DEPTH_TEST)
+    , Blend(state, GL_BLEND)
+    , Scissor(state, GL_SCISSOR_TEST)
+    , Cull(state, GL_CULL_FACE)
+  {
+  }
+  vtkOpenGLState::ScopedglViewport Viewport;
+  vtkOpenGLState::ScopedglDepthMask DepthMask;
+  vtkOpenGLState::ScopedglDepthFunc DepthFunc;
+  vtkOpenGLState::ScopedglColorMask ColorMask;
+  vtkOpenGLState::ScopedglEnableDisable DepthTest, Blend, Scissor, Cull;
+};
+
 vtkDTILineShadowMap::vtkDTILineShadowMap() = default;
 
 vtkDTILineShadowMap::~vtkDTILineShadowMap() = default;
@@ -165,24 +186,16 @@ bool vtkDTILineShadowMap::Allocate(vtkOpenGLRenderWindow* renWin, int size, std:
   return true;
 }
 
-bool vtkDTILineShadowMap::Render(vtkOpenGLRenderWindow* renWin,
-  vtkOpenGLVertexBufferObjectGroup* vbos, vtkOpenGLIndexBufferObject* ibo, int numberOfVertices,
-  const float modelToLight[16], int size, float lineWidth, std::string& error)
+bool vtkDTILineShadowMap::Begin(vtkOpenGLRenderWindow* renWin, int size, std::string& error)
 {
   if (!this->Allocate(renWin, size, error))
   {
     return false;
   }
+  this->Window = renWin;
   vtkOpenGLState* state = renWin->GetState();
-  vtkOpenGLState::ScopedglViewport savedViewport(state);
-  vtkOpenGLState::ScopedglDepthMask savedDepthMask(state);
-  vtkOpenGLState::ScopedglDepthFunc savedDepthFunc(state);
-  vtkOpenGLState::ScopedglColorMask savedColorMask(state);
-  vtkOpenGLState::ScopedglEnableDisable savedDepthTest(state, GL_DEPTH_TEST);
-  vtkOpenGLState::ScopedglEnableDisable savedBlend(state, GL_BLEND);
-  vtkOpenGLState::ScopedglEnableDisable savedScissor(state, GL_SCISSOR_TEST);
-  vtkOpenGLState::ScopedglEnableDisable savedCull(state, GL_CULL_FACE);
-
+  // The GL state this pass changes, restored by End().
+  this->Saved.reset(new SavedState(state));
   this->Framebuffer->SetContext(renWin);
   this->Framebuffer->SaveCurrentBindingsAndBuffers();
   this->Framebuffer->Bind();
@@ -194,7 +207,7 @@ bool vtkDTILineShadowMap::Render(vtkOpenGLRenderWindow* renWin,
   {
     error = std::string("the shadow map framebuffer (GL_RG32UI + depth) is incomplete: ") +
       (status ? status : "unknown reason");
-    this->Framebuffer->RestorePreviousBindingsAndBuffers();
+    this->End();
     return false;
   }
   this->Framebuffer->Start(size, size); // viewport; also disables blending and depth test
@@ -203,13 +216,27 @@ bool vtkDTILineShadowMap::Render(vtkOpenGLRenderWindow* renWin,
   state->vtkglDepthMask(GL_TRUE);
   state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   state->vtkglDisable(GL_CULL_FACE);
+  state->vtkglDisable(GL_SCISSOR_TEST);
+  state->vtkglDisable(GL_BLEND);
+  state->vtkglLineWidth(1.0f);
   // Integer attachments must be cleared with glClearBufferuiv (glClear's float colour is
   // undefined for them); 0 means "no line here".
   const GLuint noLine[4] = { 0, 0, 0, 0 };
   const GLfloat farthest = 1.0f;
   glClearBufferuiv(GL_COLOR, 0, noLine);
   glClearBufferfv(GL_DEPTH, 0, &farthest);
+  this->Drawing = true;
+  return true;
+}
 
+bool vtkDTILineShadowMap::Draw(vtkOpenGLVertexBufferObjectGroup* vbos,
+  vtkOpenGLIndexBufferObject* ibo, int numberOfVertices, const float modelToLight[16],
+  float lineWidth, unsigned int fiberIdOffset, std::string& error)
+{
+  if (!this->Drawing || !ibo || ibo->IndexCount == 0 || numberOfVertices <= 0)
+  {
+    return this->Drawing;
+  }
   // Lines one texel wide come from the rasterizer; wider ones from the geometry stage (the
   // GUI's core profile context refuses glLineWidth > 1), compiled in only then.
   const bool wide = lineWidth > 1.0f;
@@ -221,44 +248,48 @@ bool vtkDTILineShadowMap::Render(vtkOpenGLRenderWindow* renWin,
       vs.insert(vs.find('\n') + 1, "#define DTI_WIDE_LINES\n");
       return vs;
     }();
-    this->Program =
-      renWin->GetShaderCache()->ReadyShaderProgram(wideVS.c_str(), dtiShadowMapFS, dtiShadowMapGS);
+    this->Program = this->Window->GetShaderCache()->ReadyShaderProgram(
+      wideVS.c_str(), dtiShadowMapFS, dtiShadowMapGS);
   }
   else
   {
     static const std::string narrowVS = ShadowMapVS();
     this->Program =
-      renWin->GetShaderCache()->ReadyShaderProgram(narrowVS.c_str(), dtiShadowMapFS, "");
+      this->Window->GetShaderCache()->ReadyShaderProgram(narrowVS.c_str(), dtiShadowMapFS, "");
   }
-  bool ok = this->Program != nullptr;
-  if (ok)
-  {
-    this->Program->SetUniformMatrix4x4("dtiMCLightMatrix", const_cast<float*>(modelToLight));
-    if (wide)
-    {
-      // One texel is 2 / size in the map's normalized device coordinates.
-      this->Program->SetUniformf("dtiHalfWidthNDC", lineWidth / static_cast<float>(size));
-    }
-    // The VBOs may have been rebuilt since the last map: bind them afresh.
-    this->VAO->ReleaseGraphicsResources();
-    this->VAO->Bind();
-    vbos->AddAllAttributesToVAO(this->Program, this->VAO);
-    state->vtkglLineWidth(1.0f);
-    ibo->Bind();
-    glDrawRangeElements(GL_LINES, 0, static_cast<GLuint>(numberOfVertices - 1),
-      static_cast<GLsizei>(ibo->IndexCount), GL_UNSIGNED_INT, nullptr);
-    ibo->Release();
-    this->VAO->Release();
-  }
-  else
+  if (!this->Program)
   {
     error = "the shadow map shaders did not compile";
+    return false;
   }
+  this->Program->SetUniformMatrix4x4("dtiMCLightMatrix", const_cast<float*>(modelToLight));
+  this->Program->SetUniformi("dtiFiberIdOffset", static_cast<int>(fiberIdOffset));
+  if (wide)
+  {
+    // One texel is 2 / size in the map's normalized device coordinates.
+    this->Program->SetUniformf("dtiHalfWidthNDC", lineWidth / static_cast<float>(this->Size));
+  }
+  // Each caster has its own buffers, which may have been rebuilt since the last map: bind
+  // them afresh.
+  this->VAO->ReleaseGraphicsResources();
+  this->VAO->Bind();
+  vbos->AddAllAttributesToVAO(this->Program, this->VAO);
+  ibo->Bind();
+  glDrawRangeElements(GL_LINES, 0, static_cast<GLuint>(numberOfVertices - 1),
+    static_cast<GLsizei>(ibo->IndexCount), GL_UNSIGNED_INT, nullptr);
+  ibo->Release();
+  this->VAO->Release();
+  return true;
+}
+
+void vtkDTILineShadowMap::End()
+{
   this->Framebuffer->RemoveColorAttachment(0);
   this->Framebuffer->RemoveDepthAttachment();
   this->Framebuffer->UnBind();
   this->Framebuffer->RestorePreviousBindingsAndBuffers();
-  return ok;
+  this->Saved.reset(); // restores the viewport, depth, colour mask, blend, scissor, cull state
+  this->Drawing = false;
 }
 
 void vtkDTILineShadowMap::ReleaseGraphicsResources(vtkWindow* win)

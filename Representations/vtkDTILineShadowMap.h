@@ -19,6 +19,7 @@
 #include <vtkSmartPointer.h>
 
 #include <array>
+#include <memory>
 #include <string>
 
 class vtkMatrix4x4;
@@ -67,15 +68,22 @@ public:
   static void WorldToLight(
     const double towardLight[3], const double center[3], double radius, vtkMatrix4x4* result);
 
+  ///@{
   /**
-   * Renders the lines (GL_LINES of `ibo` over the attributes "vertexMC" and "dtiFiberIdsMC" of
-   * `vbos`) into the map, `size`^2 texels, lines `lineWidth` texels wide. `modelToLight` is
-   * the matrix the shaders use (already transposed for GL). Restores the GL state it changes.
-   * Returns false, with `error` set, when the framebuffer cannot be completed.
+   * Draws a map: Begin() allocates `size`^2 texels and clears them; Draw() adds the lines of one
+   * caster (GL_LINES of `ibo` over the attributes "vertexMC" and "dtiFiberIdsMC" of `vbos`),
+   * `lineWidth` texels wide, its fiber ids shifted by `fiberIdOffset` (ids unique across the
+   * casters of a view); End() restores the GL state. `modelToLight` is the caster's matrix
+   * (already transposed for GL). Begin() and Draw() return false, with `error` set, when the
+   * framebuffer cannot be completed or the shaders do not compile; End() is still due after a
+   * failed Draw(), not after a failed Begin().
    */
-  bool Render(vtkOpenGLRenderWindow* renWin, vtkOpenGLVertexBufferObjectGroup* vbos,
-    vtkOpenGLIndexBufferObject* ibo, int numberOfVertices, const float modelToLight[16], int size,
-    float lineWidth, std::string& error);
+  bool Begin(vtkOpenGLRenderWindow* renWin, int size, std::string& error);
+  bool Draw(vtkOpenGLVertexBufferObjectGroup* vbos, vtkOpenGLIndexBufferObject* ibo,
+    int numberOfVertices, const float modelToLight[16], float lineWidth,
+    unsigned int fiberIdOffset, std::string& error);
+  void End();
+  ///@}
 
   vtkTextureObject* GetIdTexture() { return this->IdTexture; }
   vtkTextureObject* GetDepthTexture() { return this->DepthTexture; }
@@ -98,5 +106,9 @@ private:
   vtkSmartPointer<vtkTextureObject> DepthTexture;
   vtkNew<vtkOpenGLVertexArrayObject> VAO;
   vtkShaderProgram* Program = nullptr; // owned by the window's shader cache
+  vtkOpenGLRenderWindow* Window = nullptr; // between Begin() and End()
+  struct SavedState;
+  std::unique_ptr<SavedState> Saved;
+  bool Drawing = false;
   int Size = 0;
 };
