@@ -130,7 +130,7 @@ struct NodeWork
 {
   const Bundle& Fibers;
   NodeStatistics* Out;
-  vtkSMPThreadLocal<std::vector<double>> Weights, Scratch;
+  vtkSMPThreadLocal<dti::profile::NodeSamples> Samples;
 
   NodeWork(const Bundle& fibers, NodeStatistics* out)
     : Fibers(fibers)
@@ -140,15 +140,9 @@ struct NodeWork
 
   void operator()(vtkIdType begin, vtkIdType end)
   {
-    std::vector<double>& w = this->Weights.Local();
-    w.resize(this->Fibers.fibers);
+    dti::profile::NodeSamples& samples = this->Samples.Local();
     for (vtkIdType k = begin; k < end; ++k)
-    {
-      const int node = static_cast<int>(k);
-      dti::profile::GaussianWeightsAtNode(this->Fibers, node, w.data());
-      this->Out[k] =
-        dti::profile::ProfileAtNode(this->Fibers, node, w.data(), this->Scratch.Local());
-    }
+      this->Out[k] = dti::profile::ProfileNode(this->Fibers, static_cast<int>(k), samples);
   }
 };
 

@@ -102,6 +102,23 @@ struct Bundle
   std::vector<double> values;
 };
 
+/// One node's points and values of every fiber, gathered contiguously (the bundle is
+/// fiber-major: reading a node straight from it strides across the whole bundle, 5 times),
+/// with room for the weights and the sorted values.
+struct NodeSamples
+{
+  std::vector<Point> points;
+  std::vector<double> values;
+  std::vector<double> weights;
+  std::vector<double> sorted;
+};
+
+/// Copies node `node` of every fiber into `samples` (reusing its memory).
+void GatherNode(const Bundle& bundle, int node, NodeSamples& samples);
+
+/// DIPY's gaussian_weights of the gathered points (step 3) into samples.weights (sum 1).
+void GaussianWeights(NodeSamples& samples);
+
 /// DIPY's gaussian_weights at one node (step 3): bundle.fibers weights that sum to 1.
 void GaussianWeightsAtNode(const Bundle& bundle, int node, double* weights);
 
@@ -117,11 +134,16 @@ struct NodeStatistics
   Point core = Point::Zero(); // the mean of the fibers' points at this node
 };
 
-/// Statistics at `node` given that node's weights; `scratch` is reused between calls. With no
-/// finite value at the node, every statistic is NaN and fiberCount 0 (the caller decides what
-/// to write).
+/// Statistics of gathered samples with their weights (step 4). With no finite value at the
+/// node, every statistic is NaN and fiberCount 0 (the caller decides what to write).
+NodeStatistics Summarize(NodeSamples& samples);
+
+/// Statistics at `node` given that node's weights; `scratch` is reused between calls.
 NodeStatistics ProfileAtNode(
   const Bundle& bundle, int node, const double* weights, std::vector<double>& scratch);
+
+/// Gather, weights and statistics of one node, `samples` reused between calls.
+NodeStatistics ProfileNode(const Bundle& bundle, int node, NodeSamples& samples);
 
 /// numpy.percentile(sorted, q) with its default linear interpolation; sorted non-empty.
 double Percentile(const std::vector<double>& sorted, double q);

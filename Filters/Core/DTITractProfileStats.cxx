@@ -18,65 +18,67 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kAllCloseAtol = 1e-8;
 
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
-
-void EqualWeights(std::size_t n, double* weights)
-{
-  std::fill(weights, weights + n, 1.0 / static_cast<double>(n));
-}
 
 // DIPY's upper-triangular "covariance" of the node's points, and their mean.
-Eigen::Matrix3d UpperCovariance(const Bundle& bundle, int node, Point& mean)
+Eigen::Matrix3d UpperCovariance(const std::vector<Point>& points, Point& mean)
 {
-  const std::size_t n = bundle.fibers;
+  const double n = static_cast<double>(points.size());
   mean.setZero();
-  for (std::size_t f = 0; f < n; ++f)
-    mean += bundle.points[f * bundle.nodes + node];
-  mean /= static_cast<double>(n);
+  for (const Point& p : points)
+    mean += p;
+  mean /= n;
   Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-  for (std::size_t f = 0; f < n; ++f)
-  {
-    const Point d = bundle.points[f * bundle.nodes + node] - mean;
-    c += d * d.transpose();
-  }
-  c /= static_cast<double>(n); // ddof = 0
+  for (const Point& p : points)
+    c += (p - mean) * (p - mean).transpose();
+  c /= n; // ddof = 0
   return c.triangularView<Eigen::Upper>();
 }
 
 // 1 / d normalized, or, when some d are 0 (fibers exactly on the mean), the limit of that as
 // those d go to 0: they share the weight equally.
-void NormalizeInverseDistances(std::size_t n, double* distanceThenWeight)
+void NormalizeInverseDistances(std::vector<double>& distanceThenWeight)
 {
   std::size_t atMean = 0;
-  for (std::size_t f = 0; f < n; ++f)
-    atMean += distanceThenWeight[f] == 0.0 ? 1 : 0;
+  for (double d : distanceThenWeight)
+    atMean += d == 0.0 ? 1 : 0;
   double sum = 0.0;
-  for (std::size_t f = 0; f < n; ++f)
+  for (double& w : distanceThenWeight)
   {
-    double& w = distanceThenWeight[f];
     w = atMean ? (w == 0.0 ? 1.0 / static_cast<double>(atMean) : 0.0) : 1.0 / w;
     sum += w;
   }
-  for (std::size_t f = 0; f < n; ++f)
-    distanceThenWeight[f] /= sum;
+  for (double& w : distanceThenWeight)
+    w /= sum;
 }
 } // namespace
 
-void GaussianWeightsAtNode(const Bundle& bundle, int node, double* weights)
+void GatherNode(const Bundle& bundle, int node, NodeSamples& samples)
 {
-  const std::size_t n = bundle.fibers;
-  if (n == 0)
-    return;
-  if (n == 1)
+  samples.points.resize(bundle.fibers);
+  samples.values.resize(bundle.fibers);
+  for (std::size_t f = 0; f < bundle.fibers; ++f)
   {
-    weights[0] = 1.0;
+    samples.points[f] = bundle.points[f * bundle.nodes + node];
+    samples.values[f] = bundle.values[f * bundle.nodes + node];
+  }
+}
+
+void GaussianWeights(NodeSamples& samples)
+{
+  const std::vector<Point>& points = samples.points;
+  std::vector<double>& weights = samples.weights;
+  const std::size_t n = points.size();
+  weights.resize(n);
+  if (n <= 1)
+  {
+    std::fill(weights.begin(), weights.end(), 1.0);
     return;
   }
   Point mean;
-  const Eigen::Matrix3d upper = UpperCovariance(bundle, node, mean);
+  const Eigen::Matrix3d upper = UpperCovariance(points, mean);
   if (upper.cwiseAbs().maxCoeff() <= kAllCloseAtol)
   {
-    EqualWeights(n, weights);
+    std::fill(weights.begin(), weights.end(), 1.0 / static_cast<double>(n));
     return;
   }
   // The coordinates that vary at this node (a constant one has an exact 0 on the diagonal,
@@ -92,17 +94,28 @@ void GaussianWeightsAtNode(const Bundle& bundle, int node, double* weights)
   for (int r = 0; r < k; ++r)
     for (int c = 0; c < k; ++c)
       sub(r, c) = upper(varying[r], varying[c]);
-  const SmallMatrix inverse = sub.inverse();
-  SmallVector delta(k);
+  // The inverse back in 3 x 3, zero in the constant coordinates' rows and columns (so that
+  // the loop below runs on fixed-size matrices).
+  const SmallMatrix subInverse = sub.inverse();
+  Eigen::Matrix3d inverse = Eigen::Matrix3d::Zero();
+  for (int r = 0; r < k; ++r)
+    for (int c = 0; c < k; ++c)
+      inverse(varying[r], varying[c]) = subInverse(r, c);
   for (std::size_t f = 0; f < n; ++f)
   {
-    const Point d = bundle.points[f * bundle.nodes + node] - mean;
-    for (int r = 0; r < k; ++r)
-      delta[r] = d[varying[r]];
+    const Point d = points[f] - mean;
     // Never negative in exact arithmetic for a covariance's U^-1; clamped against rounding.
-    weights[f] = std::sqrt(std::max(0.0, delta.dot(inverse * delta)));
+    weights[f] = std::sqrt(std::max(0.0, d.dot(inverse * d)));
   }
-  NormalizeInverseDistances(n, weights);
+  NormalizeInverseDistances(weights);
+}
+
+void GaussianWeightsAtNode(const Bundle& bundle, int node, double* weights)
+{
+  NodeSamples samples;
+  GatherNode(bundle, node, samples);
+  GaussianWeights(samples);
+  std::copy(samples.weights.begin(), samples.weights.end(), weights);
 }
 
 double Percentile(const std::vector<double>& sorted, double q)
@@ -114,53 +127,75 @@ double Percentile(const std::vector<double>& sorted, double q)
   return sorted[below] + t * (sorted[above] - sorted[below]);
 }
 
-NodeStatistics ProfileAtNode(
-  const Bundle& bundle, int node, const double* weights, std::vector<double>& scratch)
+NodeStatistics Summarize(NodeSamples& samples)
 {
   NodeStatistics s;
-  scratch.clear();
+  const std::vector<double>& values = samples.values;
+  const std::vector<double>& weights = samples.weights;
+  std::vector<double>& sorted = samples.sorted;
+  sorted.clear();
   double weightSum = 0.0, weighted = 0.0;
-  for (std::size_t f = 0; f < bundle.fibers; ++f)
+  for (std::size_t f = 0; f < values.size(); ++f)
   {
-    const std::size_t i = f * bundle.nodes + node;
-    s.core += bundle.points[i];
-    if (!std::isfinite(bundle.values[i]))
+    s.core += samples.points[f];
+    if (!std::isfinite(values[f]))
       continue;
-    scratch.push_back(bundle.values[i]);
+    sorted.push_back(values[f]);
     weightSum += weights[f];
-    weighted += weights[f] * bundle.values[i];
+    weighted += weights[f] * values[f];
   }
-  if (bundle.fibers)
-    s.core /= static_cast<double>(bundle.fibers);
-  s.fiberCount = scratch.size();
-  if (scratch.empty())
+  if (!values.empty())
+    s.core /= static_cast<double>(values.size());
+  s.fiberCount = sorted.size();
+  if (sorted.empty())
   {
     s.mean = s.standardDeviation = s.median = s.percentile5 = s.percentile95 = kNaN;
     return s;
   }
   // Only fibers of weight 0 have values here (the fibers on the mean have none): unweighted.
   const bool unweighted = !(weightSum > 0.0);
-  s.mean = unweighted ? 0.0 : weighted / weightSum;
-  double squares = 0.0;
+  const double share = 1.0 / static_cast<double>(sorted.size());
+  s.mean = 0.0;
   if (unweighted)
   {
-    for (double v : scratch)
-      s.mean += v / static_cast<double>(scratch.size());
+    for (double v : sorted)
+      s.mean += share * v;
   }
-  for (std::size_t f = 0; f < bundle.fibers; ++f)
+  else
   {
-    const double v = bundle.values[f * bundle.nodes + node];
-    if (!std::isfinite(v))
-      continue;
-    const double w = unweighted ? 1.0 / static_cast<double>(scratch.size()) : weights[f];
-    squares += w * (v - s.mean) * (v - s.mean);
+    s.mean = weighted / weightSum;
+  }
+  double squares = 0.0;
+  for (std::size_t f = 0; f < values.size(); ++f)
+  {
+    if (std::isfinite(values[f]))
+      squares += (unweighted ? share : weights[f]) * (values[f] - s.mean) * (values[f] - s.mean);
   }
   s.standardDeviation = std::sqrt(squares / (unweighted ? 1.0 : weightSum));
-  std::sort(scratch.begin(), scratch.end());
-  s.median = Percentile(scratch, 50.0);
-  s.percentile5 = Percentile(scratch, 5.0);
-  s.percentile95 = Percentile(scratch, 95.0);
+  std::sort(sorted.begin(), sorted.end());
+  s.median = Percentile(sorted, 50.0);
+  s.percentile5 = Percentile(sorted, 5.0);
+  s.percentile95 = Percentile(sorted, 95.0);
   return s;
+}
+
+NodeStatistics ProfileAtNode(
+  const Bundle& bundle, int node, const double* weights, std::vector<double>& scratch)
+{
+  NodeSamples samples;
+  GatherNode(bundle, node, samples);
+  samples.weights.assign(weights, weights + bundle.fibers);
+  samples.sorted.swap(scratch);
+  const NodeStatistics s = Summarize(samples);
+  samples.sorted.swap(scratch);
+  return s;
+}
+
+NodeStatistics ProfileNode(const Bundle& bundle, int node, NodeSamples& samples)
+{
+  GatherNode(bundle, node, samples);
+  GaussianWeights(samples);
+  return Summarize(samples);
 }
 
 std::vector<double> ArcPositions(const std::vector<Point>& polyline)
@@ -175,12 +210,11 @@ Profile ComputeProfile(const Bundle& bundle)
 {
   Profile profile;
   profile.nodes.resize(bundle.nodes);
-  std::vector<double> weights(bundle.fibers), scratch;
+  NodeSamples samples;
   std::vector<Point> core(bundle.nodes);
   for (int k = 0; k < bundle.nodes; ++k)
   {
-    GaussianWeightsAtNode(bundle, k, weights.data());
-    profile.nodes[k] = ProfileAtNode(bundle, k, weights.data(), scratch);
+    profile.nodes[k] = ProfileNode(bundle, k, samples);
     core[k] = profile.nodes[k].core;
   }
   profile.position = ArcPositions(core);

@@ -219,6 +219,7 @@ TEST(TractProfile, GaussianWeightsSpecialCases)
   Bundle b;
   b.nodes = 1;
   std::vector<double> w(5, -1.0);
+  b.values.assign(5, 1.0); // the layout's values (the weights do not read them)
   b.points = { { 1, 2, 3 } };
   b.fibers = 1;
   GaussianWeightsAtNode(b, 0, w.data());
