@@ -11,13 +11,16 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTISpiralCurl
     vtkDTITensorEstimation
     vtkDTITractProfile
+    vtkDTIFiberSelection
   PRIVATE_HEADERS
     vtkDTIParallel.h
     vtkDTIMemoryBudget.h
     vtkDTINrrdReaderConvert.h
     vtkDTINiftiReaderValues.h
+    vtkDTIFiberSelectionRegions.h
   SOURCES
     vtkDTISpiralCurlChecks.cxx
+    vtkDTIFiberSelectionRegions.cxx # implicit functions and label images as dti::Region
     vtkDTIParallel.cxx # selects the threaded SMP backend when the library loads
   PRIVATE_CLASSES
     vtkDTITensorArrays
