@@ -17,9 +17,11 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTIMemoryBudget.h
     vtkDTINrrdReaderConvert.h
     vtkDTINiftiReaderValues.h
+    vtkDTITractProfileOutput.h
     vtkDTIFiberSelectionRegions.h
   SOURCES
     vtkDTISpiralCurlChecks.cxx
+    vtkDTITractProfileOutput.cxx
     vtkDTIFiberSelectionRegions.cxx # implicit functions and label images as dti::Region
     vtkDTIParallel.cxx # selects the threaded SMP backend when the library loads
   PRIVATE_CLASSES

@@ -2,15 +2,13 @@
 
 #include "DTITractProfile.h"
 #include "vtkDTIMemoryBudget.h"
+#include "vtkDTITractProfileOutput.h"
 
 #include <vtkCellArray.h>
 #include <vtkDataObject.h>
-#include <vtkDoubleArray.h>
-#include <vtkFieldData.h>
 #include <vtkIdList.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
-#include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
@@ -19,7 +17,6 @@
 #include <vtkSMPThreadLocal.h>
 #include <vtkSMPThreadLocalObject.h>
 #include <vtkSMPTools.h>
-#include <vtkStringArray.h>
 #include <vtkTable.h>
 
 #include <algorithm>
@@ -146,61 +143,6 @@ struct NodeWork
   }
 };
 
-vtkDoubleArray* NewColumn(const char* name, vtkIdType rows)
-{
-  vtkDoubleArray* column = vtkDoubleArray::New();
-  column->SetName(name);
-  column->SetNumberOfTuples(rows);
-  return column;
-}
-
-// The profile's columns, in the table's order.
-void AddProfileColumns(vtkFieldData* target, const std::vector<NodeStatistics>& nodes,
-  const std::vector<double>& position)
-{
-  const vtkIdType rows = static_cast<vtkIdType>(nodes.size());
-  vtkNew<vtkIntArray> node, count;
-  node->SetName("Node");
-  count->SetName("FiberCount");
-  node->SetNumberOfTuples(rows);
-  count->SetNumberOfTuples(rows);
-  vtkDoubleArray* columns[6] = { NewColumn("Position", rows), NewColumn("Mean", rows),
-    NewColumn("StandardDeviation", rows), NewColumn("Median", rows),
-    NewColumn("Percentile5", rows), NewColumn("Percentile95", rows) };
-  for (vtkIdType k = 0; k < rows; ++k)
-  {
-    const NodeStatistics& s = nodes[k];
-    node->SetValue(k, static_cast<int>(k));
-    count->SetValue(k, static_cast<int>(s.fiberCount));
-    const double values[6] = { position[k], s.mean, s.standardDeviation, s.median,
-      s.percentile5, s.percentile95 };
-    for (int c = 0; c < 6; ++c)
-      columns[c]->SetValue(k, values[c]);
-  }
-  target->AddArray(node);
-  for (vtkDoubleArray* column : columns)
-  {
-    target->AddArray(column);
-    column->Delete();
-  }
-  target->AddArray(count);
-}
-
-void AddSummary(vtkFieldData* fd, vtkIdType skipped, vtkIdType flipped, const char* arrayName)
-{
-  vtkNew<vtkIntArray> skippedArray, flippedArray;
-  skippedArray->SetName("SkippedFibers");
-  skippedArray->InsertNextValue(static_cast<int>(skipped));
-  flippedArray->SetName("FlippedFibers");
-  flippedArray->InsertNextValue(static_cast<int>(flipped));
-  vtkNew<vtkStringArray> name;
-  name->SetName("ProfiledArray");
-  name->InsertNextValue(arrayName ? arrayName : "");
-  fd->AddArray(skippedArray);
-  fd->AddArray(flippedArray);
-  fd->AddArray(name);
-}
-
 vtkIdType CountNonFinite(vtkDataArray* scalars)
 {
   vtkIdType bad = 0;
@@ -267,6 +209,54 @@ vtkDataArray* vtkDTITractProfile::SelectScalars(
   return scalars;
 }
 
+dti::profile::Orientation vtkDTITractProfile::MakeOrientation(vtkPolyData* input) const
+{
+  dti::profile::Orientation orientation;
+  if (this->Orientation == ORIENT_TOWARDS_POINT)
+  {
+    orientation.mode = dti::profile::Orientation::Mode::TowardsPoint;
+    orientation.target =
+      Point(this->OrientTowards[0], this->OrientTowards[1], this->OrientTowards[2]);
+    return orientation;
+  }
+  // The standard: the first fiber that can be resampled (a short scan, serial).
+  vtkNew<vtkIdList> ids;
+  std::vector<double> xyz, values;
+  const vtkIdType fibers = input->GetLines()->GetNumberOfCells();
+  for (vtkIdType f = 0; f < fibers && orientation.standard.empty(); ++f)
+  {
+    orientation.standard = dti::profile::Standard(
+      { ReadFiber(input->GetLines(), input->GetPoints(), nullptr, f, ids, xyz, values) });
+  }
+  return orientation;
+}
+
+bool vtkDTITractProfile::ResampleFibers(
+  vtkPolyData* input, vtkDataArray* scalars, Bundle& bundle, vtkIdType& flipped)
+{
+  const vtkIdType fibers = input->GetLines()->GetNumberOfCells();
+  std::vector<unsigned char> fate(fibers, Skipped);
+  bundle.nodes = this->NumberOfNodes;
+  bundle.points.resize(static_cast<std::size_t>(fibers) * bundle.nodes);
+  bundle.values.resize(static_cast<std::size_t>(fibers) * bundle.nodes);
+  const dti::profile::Orientation orientation = this->MakeOrientation(input);
+  ResampleWork work(
+    input->GetLines(), input->GetPoints(), scalars, orientation, bundle, fate.data());
+  // Blocks one after the other, each in parallel: progress and abort between blocks.
+  const vtkIdType blocks = std::max<vtkIdType>(1, std::min<vtkIdType>(10, fibers / 2000));
+  for (vtkIdType b = 0; b < blocks; ++b)
+  {
+    if (this->CheckAbort())
+      return false;
+    vtkSMPTools::For(b * fibers / blocks, (b + 1) * fibers / blocks, work);
+    this->UpdateProgress(0.8 * (b + 1) / blocks);
+  }
+  CompactBundle(bundle, fate);
+  flipped = std::count(fate.begin(), fate.end(), Flipped);
+  return true;
+}
+
+
 int vtkDTITractProfile::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -278,8 +268,7 @@ int vtkDTITractProfile::RequestData(
     vtkErrorMacro("Expected fibers (vtkPolyData) on input, a table and a polydata on output.");
     return 0;
   }
-  vtkCellArray* lines = input->GetLines();
-  const vtkIdType fibers = lines ? lines->GetNumberOfCells() : 0;
+  const vtkIdType fibers = input->GetLines() ? input->GetLines()->GetNumberOfCells() : 0;
   if (fibers == 0 || !input->GetPoints())
   {
     vtkErrorMacro("The input has no fibers (no lines): expected a bundle of polylines, e.g. "
@@ -288,62 +277,55 @@ int vtkDTITractProfile::RequestData(
   }
   std::string why;
   vtkDataArray* scalars = this->SelectScalars(inputVector, input, why);
-  if (!scalars)
+  // Resampled points and values of every fiber (the rest is per node or per fiber byte).
+  const double bytes =
+    static_cast<double>(fibers) * this->NumberOfNodes * (sizeof(Point) + sizeof(double));
+  if (!scalars || !dtivtk::FitsMemoryBudget(bytes, "the resampled bundle", why))
   {
     vtkErrorMacro("Cannot profile the bundle: " << why << ".");
     return 0;
   }
-  const int nodes = this->NumberOfNodes;
-  // Resampled points and values of every fiber, the fates, the statistics and outputs.
-  const double bytes = static_cast<double>(fibers) * nodes * (sizeof(Point) + sizeof(double));
-  if (!dtivtk::FitsMemoryBudget(bytes, "the resampled bundle", why))
-  {
-    vtkErrorMacro("Cannot profile the bundle: " << why);
-    return 0;
-  }
   Bundle bundle;
-  std::vector<unsigned char> fate(fibers, Skipped);
-  bundle.nodes = nodes;
-  bundle.points.resize(static_cast<std::size_t>(fibers) * nodes);
-  bundle.values.resize(static_cast<std::size_t>(fibers) * nodes);
-
-  dti::profile::Orientation orientation;
-  if (this->Orientation == ORIENT_TOWARDS_POINT)
-  {
-    orientation.mode = dti::profile::Orientation::Mode::TowardsPoint;
-    orientation.target = Point(this->OrientTowards[0], this->OrientTowards[1],
-      this->OrientTowards[2]);
-  }
-  else
-  {
-    // The standard: the first fiber that can be resampled (a short scan, serial).
-    vtkNew<vtkIdList> ids;
-    std::vector<double> xyz, values;
-    for (vtkIdType f = 0; f < fibers && orientation.standard.empty(); ++f)
-    {
-      orientation.standard = dti::profile::Standard(
-        { ReadFiber(lines, input->GetPoints(), nullptr, f, ids, xyz, values) });
-    }
-  }
-
-  ResampleWork resample(lines, input->GetPoints(), scalars, orientation, bundle, fate.data());
-  const vtkIdType blocks = std::max<vtkIdType>(1, std::min<vtkIdType>(10, fibers / 2000));
-  for (vtkIdType b = 0; b < blocks; ++b)
-  {
-    if (this->CheckAbort())
-      return 1;
-    vtkSMPTools::For(b * fibers / blocks, (b + 1) * fibers / blocks, resample);
-    this->UpdateProgress(0.8 * (b + 1) / blocks);
-  }
-  CompactBundle(bundle, fate);
+  vtkIdType flipped = 0;
+  if (!this->ResampleFibers(input, scalars, bundle, flipped))
+    return 1; // aborted: empty outputs
   const vtkIdType skipped = fibers - static_cast<vtkIdType>(bundle.fibers);
-  const vtkIdType flipped = std::count(fate.begin(), fate.end(), Flipped);
   if (bundle.fibers == 0)
   {
     vtkErrorMacro("None of the " << fibers << " fibers can be profiled: each has fewer than 2 "
                                  << "points, zero length or a non-finite point.");
     return 0;
   }
+  this->WarnAboutInput(fibers, skipped, scalars);
+
+  std::vector<NodeStatistics> statistics(bundle.nodes);
+  NodeWork nodeWork(bundle, statistics.data());
+  vtkSMPTools::For(0, bundle.nodes, nodeWork);
+  std::vector<Point> core(bundle.nodes);
+  int emptyNodes = 0;
+  for (int k = 0; k < bundle.nodes; ++k)
+  {
+    core[k] = statistics[k].core;
+    emptyNodes += statistics[k].fiberCount == 0 ? 1 : 0;
+  }
+  if (emptyNodes > 0)
+  {
+    vtkWarningMacro(<< emptyNodes << " of " << bundle.nodes << " nodes have no finite value of '"
+                    << scalars->GetName() << "': their statistics are NaN, FiberCount 0.");
+  }
+  const std::vector<double> position = dti::profile::ArcPositions(core);
+  dtivtk::profile::AddProfileColumns(table->GetRowData(), statistics, position);
+  dtivtk::profile::AddSummary(table->GetFieldData(), skipped, flipped, scalars->GetName());
+  dtivtk::profile::WriteCoreFiber(coreFiber, statistics, position);
+  dtivtk::profile::AddSummary(
+    coreFiber->GetFieldData(), skipped, flipped, scalars->GetName());
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkDTITractProfile::WarnAboutInput(
+  vtkIdType fibers, vtkIdType skipped, vtkDataArray* scalars)
+{
   if (skipped > 0)
   {
     vtkWarningMacro(<< skipped << " of " << fibers << " fibers have fewer than 2 points, zero "
@@ -355,45 +337,6 @@ int vtkDTITractProfile::RequestData(
     vtkWarningMacro(<< nonFinite << " values of '" << scalars->GetName() << "' are NaN or Inf: "
                     << "the nodes they reach leave those fibers out (FiberCount).");
   }
-
-  std::vector<NodeStatistics> statistics(nodes);
-  NodeWork nodeWork(bundle, statistics.data());
-  vtkSMPTools::For(0, nodes, nodeWork);
-  std::vector<Point> core(nodes);
-  int emptyNodes = 0;
-  for (int k = 0; k < nodes; ++k)
-  {
-    core[k] = statistics[k].core;
-    emptyNodes += statistics[k].fiberCount == 0 ? 1 : 0;
-  }
-  if (emptyNodes > 0)
-  {
-    vtkWarningMacro(<< emptyNodes << " of " << nodes << " nodes have no finite value of '"
-                    << scalars->GetName() << "': their statistics are NaN, FiberCount 0.");
-  }
-  const std::vector<double> position = dti::profile::ArcPositions(core);
-
-  AddProfileColumns(table->GetRowData(), statistics, position);
-  AddSummary(table->GetFieldData(), skipped, flipped, scalars->GetName());
-
-  vtkNew<vtkPoints> corePoints;
-  corePoints->SetDataTypeToDouble();
-  corePoints->SetNumberOfPoints(nodes);
-  vtkNew<vtkIdList> polyline;
-  for (int k = 0; k < nodes; ++k)
-  {
-    corePoints->SetPoint(k, core[k].data());
-    polyline->InsertNextId(k);
-  }
-  coreFiber->SetPoints(corePoints);
-  vtkNew<vtkCellArray> coreLines;
-  coreLines->InsertNextCell(polyline);
-  coreFiber->SetLines(coreLines);
-  AddProfileColumns(coreFiber->GetPointData(), statistics, position);
-  coreFiber->GetPointData()->SetActiveScalars("Mean");
-  AddSummary(coreFiber->GetFieldData(), skipped, flipped, scalars->GetName());
-  this->UpdateProgress(1.0);
-  return 1;
 }
 
 void vtkDTITractProfile::PrintSelf(ostream& os, vtkIndent indent)

@@ -33,6 +33,15 @@
 class vtkDataArray;
 class vtkPolyData;
 
+namespace dti
+{
+namespace profile
+{
+struct Bundle;
+struct Orientation;
+} // namespace profile
+} // namespace dti
+
 class DTIFIBERSFILTERS_EXPORT vtkDTITractProfile : public vtkTableAlgorithm
 {
 public:
@@ -76,6 +85,17 @@ protected:
   /// The array to profile (see the class comment), or null with `error` saying why.
   vtkDataArray* SelectScalars(
     vtkInformationVector** inputVector, vtkPolyData* input, std::string& error);
+
+  /// DIPY's standard (the first fiber that can be resampled) or the point, as chosen.
+  dti::profile::Orientation MakeOrientation(vtkPolyData* input) const;
+
+  /// Orients and resamples every fiber in parallel into `bundle` (the fibers that cannot be
+  /// resampled left out); false when aborted.
+  bool ResampleFibers(vtkPolyData* input, vtkDataArray* scalars, dti::profile::Bundle& bundle,
+    vtkIdType& flipped);
+
+  /// Warnings about skipped fibers and non-finite values.
+  void WarnAboutInput(vtkIdType fibers, vtkIdType skipped, vtkDataArray* scalars);
 
 private:
   vtkDTITractProfile(const vtkDTITractProfile&) = delete;
