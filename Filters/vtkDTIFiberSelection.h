@@ -74,7 +74,7 @@ public:
 
   ///@{
   /// Labels the fiber must pass through, each of them (a fiber that joins labels 3 and 7 is
-  /// selected by IncludeLabels = 3 7). At most 63. Default none.
+  /// selected by IncludeLabels = 3 7). At most 64, 63 with an IncludeRegion. Default none.
   void SetNumberOfIncludeLabels(int count);
   void SetIncludeLabel(int index, double label);
   int GetNumberOfIncludeLabels() const { return static_cast<int>(this->IncludeLabels.size()); }

@@ -100,7 +100,8 @@
         use_index="1" animateable="0">
         <Documentation>
           Label values of the Labels image the fiber must pass through, each of them (3 and 7:
-          the fibers that join label 3 and label 7). At most 63. Empty (the default): none.
+          the fibers that join label 3 and label 7). At most 64 (63 with an Include Region).
+          Empty (the default): none.
         </Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ExcludeLabels" label="Exclude Labels"
