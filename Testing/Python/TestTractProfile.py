@@ -10,7 +10,8 @@ For a real field (FA) the filter must equal DIPY's orientation and weights appli
 along-fiber values (1e-6), and its difference from afq_profile's volume sampling is measured.
 
 Also: a known profile (straight fibers through a linear field give a linear profile), the
-orientations (first fiber, towards a point), FA chosen by default, the Line Chart View hint,
+orientations (first fiber, towards a point), a flat bundle (where DIPY's gaussian_weights fails:
+the weights of the coordinates that vary), FA chosen by default, the Line Chart View hint,
 the same bits on 1 and on several threads, and the state round trip."""
 import os
 
@@ -154,6 +155,35 @@ core = pt.core_fiber(known)
 check(core.GetNumberOfPoints() == 37 and core.GetNumberOfCells() == 1, "core fiber: 1 line")
 check_close("core fiber's Mean = the table's", vtk_to_numpy(
     core.GetPointData().GetArray("Mean")), t["Mean"], 0.0)
+
+# A flat bundle (every fiber in the plane z = 0, all starting at x = 0 and ending at x = 20):
+# DIPY's gaussian_weights cannot invert the covariance; the filter uses the coordinates that
+# vary at each node (x and y inside, y alone at the ends), checked with numpy here.
+rng = np.random.default_rng(3)
+flat = []
+for i in range(12):
+    xs = np.linspace(0.0, 20.0, 15)
+    flat.append(np.c_[xs, 0.3 * np.sin(xs / 4.0 + i) + rng.normal(0, 0.5), np.zeros(15)])
+flat_values = [f[:, 0] + 2.0 * f[:, 1] for f in flat]
+try:
+    pt.gaussian_weights(pt.Streamlines(flat), n_points=100)
+    dipy_fails = False
+except np.linalg.LinAlgError:
+    dipy_fails = True
+check(dipy_fails, "flat bundle: DIPY's gaussian_weights raises LinAlgError (singular)")
+nodes = np.array([np.asarray(f) for f in pt.set_number_of_points(pt.Streamlines(flat), 100)])
+distances = np.zeros(nodes.shape[:2])
+for k in range(nodes.shape[1]):
+    deltas = nodes[:, k] - nodes[:, k].mean(axis=0)
+    varying = np.var(nodes[:, k], axis=0) > 0
+    deltas = deltas[:, varying]
+    upper = np.triu(deltas.T @ deltas / len(flat))
+    distances[:, k] = np.sqrt(np.einsum("fi,ij,fj->f", deltas, np.linalg.inv(upper), deltas))
+check(np.sum(np.var(nodes[:, 0], axis=0) > 0) == 1, "flat bundle: one coordinate varies at node 0")
+flat_weights = (1.0 / distances) / np.sum(1.0 / distances, axis=0)
+t = pt.table(profile_of(flat, {"V": flat_values}, "V"))
+relative("flat bundle: Mean = 2D weights x values", t["Mean"], np.sum(
+    flat_weights * (nodes[:, :, 0] + 2.0 * nodes[:, :, 1]), axis=0), 1e-9)
 
 # --- 4. The Line Chart View hint, threads, state.
 hints = known.SMProxy.GetHints()
