@@ -88,17 +88,24 @@ bool ReadScheme(vtkFieldData* fd, int volumes, fit::Scheme& scheme, std::string&
 
 using Outputs = vtkDTITensorEstimationOutputs;
 
-// Per thread: the core's scratch and one voxel's signals. Deleted by the filter after the run
-// (vtkSMPThreadLocal copies its exemplar, so no owning member here).
+// Voxels converted and fitted together (FitBatch's batches are 4; 64 keeps the converted
+// signals in the first-level cache for up to ~60 volumes).
+constexpr vtkIdType kChunk = 64;
+
+// Per thread: the core's scratch and one chunk's signals, results and voxel ids. Deleted by the
+// filter after the run (vtkSMPThreadLocal copies its exemplar, so no owning member here).
 struct Local
 {
   fit::Fitter::Workspace* workspace = nullptr;
   std::vector<double> signals;
+  std::vector<fit::Result> results;
+  std::vector<vtkIdType> voxels;
   std::array<vtkIdType, 4> counts{ { 0, 0, 0, 0 } }; // per fit::Status
   vtkIdType empty = 0; // failed voxels whose signals are all 0 (background), not warned about
 };
 
-// Fits voxels [begin, end). Each voxel is a pure function of its own signals: deterministic.
+// Fits voxels [begin, end). Each voxel is a pure function of its own signals (FitBatch gives a
+// voxel the same bits in any batch): deterministic whatever the thread count.
 template <typename T>
 struct FitWork
 {
@@ -133,46 +140,75 @@ struct FitWork
     o.s0[i] = r.s0;
     o.residual[i] = r.residual;
     o.status[i] = static_cast<unsigned char>(r.status);
-    if (o.fa || o.md)
-    {
-      const dti::EigenSystem es = dti::ComputeEigenSystem(r.d);
-      const dti::Measures m = dti::ComputeMeasures(es.values);
-      if (o.fa)
-        o.fa[i] = es.Valid() ? m.fa : 0.0;
-      if (o.md)
-        o.md[i] = es.Valid() ? m.md : 0.0;
-    }
+    if (o.fa)
+      o.fa[i] = FractionalAnisotropy(r);
+    if (o.md)
+      o.md[i] = r.d.trace() / 3; // DTIMeasures' MD: the mean of the unclamped eigenvalues
   }
 
+  // FA as DTI Tensor Measures computes it (DTIMeasures.h: from the eigenvalues clamped at 0).
+  // A tensor fitted Ok has no negative eigenvalue (every principal minor >= 0), so there is
+  // nothing to clamp and FA = sqrt(3/2 |D - MD I|^2 / |D|^2), the same number to rounding,
+  // without the eigen-analysis (which took longer than the fit). Failed and masked: 0.
+  static double FractionalAnisotropy(const fit::Result& r)
+  {
+    if (r.status == fit::Status::NonPositiveDefinite)
+    {
+      const dti::EigenSystem es = dti::ComputeEigenSystem(r.d);
+      return es.Valid() ? dti::ComputeMeasures(es.values).fa : 0.0;
+    }
+    const double scale = r.d.cwiseAbs().maxCoeff(); // divided by it: no under- or overflow
+    if (r.status != fit::Status::Ok || !(scale > 0))
+      return 0.0;
+    const dti::Tensor u = r.d / scale;
+    const double mean = u.trace() / 3;
+    const double deviation = (u - mean * dti::Tensor::Identity()).squaredNorm();
+    return std::min(1.0, std::sqrt(1.5 * deviation / u.squaredNorm()));
+  }
+
+  // Voxels [begin, end) a chunk at a time: the signals of the unmasked ones side by side (as
+  // doubles) for FitBatch, then their results stored back in place.
   void operator()(vtkIdType begin, vtkIdType end) const
   {
     Local& local = this->Locals.Local();
     if (!local.workspace)
       local.workspace = fit::Fitter::NewWorkspace();
-    local.signals.resize(static_cast<std::size_t>(this->Volumes));
-    double* s = local.signals.data();
-    fit::Result result;
-    for (vtkIdType i = begin; i < end; ++i)
+    const std::size_t volumes = static_cast<std::size_t>(this->Volumes);
+    local.signals.resize(kChunk * volumes);
+    local.results.resize(kChunk);
+    local.voxels.resize(kChunk);
+    for (vtkIdType first = begin; first < end; first += kChunk)
     {
-      const T* in = this->Signals + i * this->Volumes;
-      for (int v = 0; v < this->Volumes; ++v)
-        s[v] = static_cast<double>(in[v]);
-      if (this->MaskedOut(i, s))
+      std::size_t fitted = 0;
+      for (vtkIdType i = first; i < std::min(end, first + kChunk); ++i)
       {
-        result = fit::Result();
-        result.status = fit::Status::Masked;
+        double* s = local.signals.data() + fitted * volumes;
+        const T* in = this->Signals + i * this->Volumes;
+        for (std::size_t v = 0; v < volumes; ++v)
+          s[v] = static_cast<double>(in[v]);
+        if (this->MaskedOut(i, s))
+        {
+          fit::Result masked;
+          masked.status = fit::Status::Masked;
+          ++local.counts[static_cast<int>(masked.status)];
+          this->Store(i, masked);
+        }
+        else
+          local.voxels[fitted++] = i;
       }
-      else
+      this->Fitter.FitBatch(local.signals.data(), fitted, *local.workspace, local.results.data());
+      for (std::size_t k = 0; k < fitted; ++k)
       {
-        this->Fitter.Fit(s, *local.workspace, result);
+        const fit::Result& result = local.results[k];
+        ++local.counts[static_cast<int>(result.status) & 3];
+        const double* s = local.signals.data() + k * volumes;
+        if (result.status == fit::Status::Failed &&
+          std::all_of(s, s + volumes, [](double x) { return x == 0.0; }))
+        {
+          ++local.empty;
+        }
+        this->Store(local.voxels[k], result);
       }
-      ++local.counts[static_cast<int>(result.status) & 3];
-      if (result.status == fit::Status::Failed &&
-        std::all_of(s, s + this->Volumes, [](double x) { return x == 0.0; }))
-      {
-        ++local.empty;
-      }
-      this->Store(i, result);
     }
   }
 };
