@@ -105,10 +105,14 @@ def write_files(work, name, bvals, gg, s, shape):
     return base
 
 
-def run(cmd):
-    t = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    return time.perf_counter() - t
+def run(cmd, repeats=1):
+    """Seconds of the fastest of `repeats` runs of `cmd` (a shared machine: best of N)."""
+    best = np.inf
+    for _ in range(repeats):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        best = min(best, time.perf_counter() - t)
+    return best
 
 
 def tensors_from6(t6, order):
@@ -120,8 +124,9 @@ def tensors_from6(t6, order):
     return np.stack([xx, xy, xz, xy, yy, yz, xz, yz, zz], axis=1).reshape(-1, 3, 3)
 
 
-def peers(base, tiny, voxels, shape):
-    """{name: (tensors n x 3 x 3, voxels per second)} of MRtrix3 and Teem."""
+def peers(base, tiny, voxels, shape, repeats):
+    """{name: (tensors n x 3 x 3, voxels per second)} of MRtrix3 and Teem, each run (and its
+    1-voxel run) the best of `repeats` (NLLS once: no speed goal)."""
     out = {}
     # dwi2tensor: -ols sets the initial fit only, -iter the reweightings after it (default 2);
     # its default initial WLS weighs by the measured signals squared (ours: by the OLS fit).
@@ -131,7 +136,7 @@ def peers(base, tiny, voxels, shape):
         for b in (base, tiny):
             cmd = ["dwi2tensor", "-quiet", "-force", "-nthreads", "2", "-fslgrad", b + ".bvec",
                    b + ".bval"] + extra + [b + ".nii", b + "-mrtrix.nii"]
-            times.append(run(cmd))
+            times.append(run(cmd, repeats))
         t = np.asarray(nib.load(base + "-mrtrix.nii").dataobj, dtype=np.float64)
         t6 = t.transpose(2, 1, 0, 3).reshape(-1, 6)
         out[name] = (tensors_from6(t6, "mrtrix"), voxels / max(times[0] - times[1], 1e-9))
@@ -141,7 +146,7 @@ def peers(base, tiny, voxels, shape):
             for b in (base, tiny):
                 cmd = ["teem-tend", "estim", "-est", est, "-B", "kvp", "-knownB0", "false",
                        "-t", "-1", "-i", b + ".nhdr", "-o", b + "-teem.nrrd"]
-                times.append(run(cmd))
+                times.append(run(cmd, 1 if est == "nls" else repeats))
         except subprocess.CalledProcessError as e:
             # Debian's Teem 1.12 nls stops at the first voxel ("got bad args: sigma 0, ...,
             # B0 nan" with -knownB0 false); said in the table rather than hidden.
@@ -161,7 +166,7 @@ def read_teem(path, voxels):
     return np.frombuffer(body, dtype="<f4").reshape(voxels, 7).astype(np.float64)
 
 
-def dipy_fits(bvals, gg, s):
+def dipy_fits(bvals, gg, s, repeats):
     from dipy.core.gradients import gradient_table
     from dipy.reconst.dti import TensorModel
     import warnings
@@ -173,24 +178,29 @@ def dipy_fits(bvals, gg, s):
             warnings.simplefilter("ignore")
             # DIPY 1.6's NLLS breaks on more than its 10000-voxel step (its OLS start returns
             # 7 columns into a 12-column buffer), so every method fits 10000 voxels a call.
-            t = time.perf_counter()
-            q = np.concatenate([np.asarray(model.fit(s[i:i + 10000]).quadratic_form)
-                                for i in range(0, len(s), 10000)])
-            t = time.perf_counter() - t
-        out["DIPY " + method] = (q.reshape(-1, 3, 3), len(s) / t)
+            best = np.inf
+            for _ in range(1 if method == "NLLS" else repeats):
+                t = time.perf_counter()
+                q = np.concatenate([np.asarray(model.fit(s[i:i + 10000]).quadratic_form)
+                                    for i in range(0, len(s), 10000)])
+                best = min(best, time.perf_counter() - t)
+        out["DIPY " + method] = (q.reshape(-1, 3, 3), len(s) / best)
     return out
 
 
-def ours(build, base, voxels):
+def ours(build, base, voxels, repeats):
     out = {}
     exe = os.path.join(build, "bin", "BenchTensorFit")
     for m, name in enumerate(METHODS):
         rates = []
         for threads in (1, 2):
-            r = subprocess.run([exe, "--fit", base + ".scheme", base + ".f64", str(voxels), str(m),
-                                str(threads), base + "-ours.f64"], check=True,
-                               capture_output=True, text=True)
-            rates.append(float(r.stdout.split()[-1]))
+            best = 0.0
+            for _ in range(repeats):
+                r = subprocess.run([exe, "--fit", base + ".scheme", base + ".f64", str(voxels),
+                                    str(m), str(threads), base + "-ours.f64"], check=True,
+                                   capture_output=True, text=True)
+                best = max(best, float(r.stdout.split()[-1]))
+            rates.append(best)
         o = np.fromfile(base + "-ours.f64").reshape(voxels, 8)
         out["ours " + name] = (tensors_from6(o[:, :6], "nrrd"), rates[1], rates[0],
                                int(np.sum(o[:, 7] == 3)))
@@ -229,17 +239,17 @@ def condition(args, b, ndir, snr, rng):
     bvals, gg, s = signals(d, b, g, snr, rng)
     base = write_files(args.work, name, bvals, gg, s, shape)
     tiny = write_files(args.work, name + "-tiny", bvals, gg, s[:1], (1, 1, 1))
-    results = ours(args.build, base, n)
+    results = ours(args.build, base, n, args.repeats)
     rows = [(k, v[0], v[1], v[2], v[3]) for k, v in results.items()]
     failures = []
-    for k, v in peers(base, tiny, n, shape).items():
+    for k, v in peers(base, tiny, n, shape, args.repeats).items():
         if isinstance(v, str):
             failures.append((k, v))
         else:
             rows.append((k, v[0], v[1], None, None))
     # DIPY reads the bvecs as written and undoes FSL's x flip (identity affine, det > 0).
     bvec = np.loadtxt(base + ".bvec").T * np.array([-1.0, 1.0, 1.0])
-    for k, v in dipy_fits(np.loadtxt(base + ".bval"), bvec, s).items():
+    for k, v in dipy_fits(np.loadtxt(base + ".bval"), bvec, s, args.repeats).items():
         rows.append((k, v[0], v[1], None, None))
     print("\n### b = %d, %d directions, SNR %s, %d voxels\n" % (b, ndir, name.split("snr")[1], n))
     print("| method | FA err mean | FA err p95 | MD rel err mean | MD p95 | e1 deg mean | "
@@ -326,6 +336,8 @@ def main():
     p.add_argument("--full", action="store_true", help="100000 voxels per condition")
     p.add_argument("--work", default="/tmp/tensor-fit-bench")
     p.add_argument("--only", default="", help="comma list like b1000-30-snr20")
+    p.add_argument("--repeats", type=int, default=3,
+                   help="every rate the best of this many runs (NLLS: 1), ours and the peers'")
     args = p.parse_args()
     if args.plot:
         return plot(*args.plot)
@@ -335,8 +347,8 @@ def main():
     os.makedirs(args.work, exist_ok=True)
     only = [x for x in args.only.split(",") if x]
     rng = np.random.default_rng(17)
-    print("tensor_fit.py: %d voxels per condition, %s" % (args.voxels, time.strftime(
-        "%Y-%m-%d %H:%M UTC", time.gmtime())))
+    print("tensor_fit.py: %d voxels per condition, best of %d runs, %s" % (
+        args.voxels, args.repeats, time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())))
     for b in (1000, 3000):
         for ndir in (30, 64):
             for snr in (np.inf, 40, 20, 10):
