@@ -311,7 +311,7 @@ int vtkDTITractProfile::RequestData(
   if (emptyNodes > 0)
   {
     vtkWarningMacro(<< emptyNodes << " of " << bundle.nodes << " nodes have no finite value of '"
-                    << scalars->GetName() << "': their statistics are NaN, FiberCount 0.");
+                    << scalars->GetName() << "': their statistics are 0, FiberCount 0.");
   }
   const std::vector<double> position = dti::profile::ArcPositions(core);
   dtivtk::profile::AddProfileColumns(table->GetRowData(), statistics, position);

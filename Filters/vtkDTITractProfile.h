@@ -16,8 +16,8 @@
  * 1: the core fiber (the mean of the oriented resampled fibers) as one polyline with those
  * columns as point arrays. Both carry field data SkippedFibers (fibers of fewer than 2 points,
  * zero length or non-finite points, left out), FlippedFibers and the profiled array's name
- * (ProfiledArray). A node where no fiber has a finite value gets NaN statistics and
- * FiberCount 0, with a warning.
+ * (ProfiledArray). A node where no fiber has a finite value gets statistics 0 and
+ * FiberCount 0, with a warning (never NaN).
  *
  * Fibers are resampled in parallel and nodes computed in parallel (vtkSMPTools), each into its
  * own slot: the output is the same whatever the number of threads.

@@ -22,10 +22,17 @@ double FiberLength(const Fiber& fiber)
 {
   double length = 0.0;
   for (std::size_t i = 1; i < fiber.count; ++i)
-    length += (PointOf(fiber, i) - PointOf(fiber, i - 1)).norm();
+    length += Distance(PointOf(fiber, i), PointOf(fiber, i - 1));
   return length;
 }
 } // namespace
+
+double Distance(const Point& a, const Point& b)
+{
+  const Point d = a - b;
+  const double largest = d.cwiseAbs().maxCoeff();
+  return largest > 1e150 ? largest * (d / largest).norm() : d.norm();
+}
 
 bool ResampleFiber(const Fiber& fiber, int nodes, Point* points, double* values)
 {
@@ -46,7 +53,7 @@ bool ResampleFiber(const Fiber& fiber, int nodes, Point* points, double* values)
   // Walk the segments once: `start` is the arc length at point `segment`.
   std::size_t segment = 0;
   double start = 0.0;
-  double segmentLength = (PointOf(fiber, 1) - PointOf(fiber, 0)).norm();
+  double segmentLength = Distance(PointOf(fiber, 1), PointOf(fiber, 0));
   for (int k = 1; k < nodes - 1; ++k)
   {
     const double target = length * k / (nodes - 1);
@@ -54,7 +61,7 @@ bool ResampleFiber(const Fiber& fiber, int nodes, Point* points, double* values)
     {
       start += segmentLength;
       ++segment;
-      segmentLength = (PointOf(fiber, segment + 1) - PointOf(fiber, segment)).norm();
+      segmentLength = Distance(PointOf(fiber, segment + 1), PointOf(fiber, segment));
     }
     // Zero-length segments are never chosen (the walk passes them), except by rounding at
     // the very end, where the ratio is clamped.
@@ -79,8 +86,8 @@ bool ShouldFlip(const std::vector<Point>& fiber, const std::vector<Point>& stand
   double direct = 0.0, flipped = 0.0;
   for (std::size_t i = 0; i < n; ++i)
   {
-    direct += (fiber[i] - standard[i]).norm();
-    flipped += (fiber[n - 1 - i] - standard[i]).norm();
+    direct += Distance(fiber[i], standard[i]);
+    flipped += Distance(fiber[n - 1 - i], standard[i]);
   }
   return direct > flipped;
 }
@@ -89,7 +96,7 @@ bool ShouldFlipTowards(const Fiber& fiber, const Point& target)
 {
   if (fiber.count < 2)
     return false;
-  return (PointOf(fiber, fiber.count - 1) - target).norm() < (PointOf(fiber, 0) - target).norm();
+  return Distance(PointOf(fiber, fiber.count - 1), target) < Distance(PointOf(fiber, 0), target);
 }
 
 std::vector<Point> Standard(const std::vector<Fiber>& fibers)

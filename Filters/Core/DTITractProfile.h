@@ -26,9 +26,13 @@
 //    out, and the weights renormalized over the rest, as numpy.average of the finite entries):
 //    Mean = sum w v / sum w (afq_profile), StandardDeviation = sqrt(sum w (v - Mean)^2 / sum w)
 //    (weighted, about the weighted mean), Median, Percentile5, Percentile95 unweighted with
-//    numpy.percentile's linear interpolation, FiberCount. The core fiber is the plain mean of
-//    the oriented resampled fibers; Position is the arc length along it from node 0, in the
-//    fibers' units (mm).
+//    numpy.percentile's linear interpolation, FiberCount. A node where no fiber has a finite
+//    value gets 0 for every statistic and FiberCount 0 (never NaN). The core fiber is the plain
+//    mean of the oriented resampled fibers; Position is the arc length along it from node 0, in
+//    the fibers' units (mm).
+// Huge inputs: sums of squares (covariance, StandardDeviation) run on numbers divided by a
+// power of two, so coordinates and values up to ~1e300 give finite results with the same bits
+// as the plain formulas wherever those do not overflow.
 //
 // Everything is a pure function of its inputs and runs fiber by fiber or node by node, so a
 // caller can run fibers and nodes on threads and get the same bits whatever their number.
@@ -47,6 +51,10 @@ using Point = Eigen::Vector3d;
 
 /// DIPY's orient_by_streamline default: fibers are compared at this many resampled points.
 constexpr int OrientationNodes = 12;
+
+/// |a - b|, the plain norm, or, where its squares would overflow (a difference above 1e150),
+/// the norm of the difference divided by its largest component, times that component.
+double Distance(const Point& a, const Point& b);
 
 /// One input fiber: `count` points, x y z interleaved, and optionally one value per point.
 struct Fiber
@@ -135,7 +143,7 @@ struct NodeStatistics
 };
 
 /// Statistics of gathered samples with their weights (step 4). With no finite value at the
-/// node, every statistic is NaN and fiberCount 0 (the caller decides what to write).
+/// node, every statistic is 0 and fiberCount 0 (the caller warns).
 NodeStatistics Summarize(NodeSamples& samples);
 
 /// Statistics at `node` given that node's weights; `scratch` is reused between calls.

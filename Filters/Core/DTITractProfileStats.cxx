@@ -13,24 +13,53 @@ namespace profile
 {
 namespace
 {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // numpy.allclose(c, 0) with its default atol (rtol times 0 adds nothing).
 constexpr double kAllCloseAtol = 1e-8;
 
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
 
-// DIPY's upper-triangular "covariance" of the node's points, and their mean.
-Eigen::Matrix3d UpperCovariance(const std::vector<Point>& points, Point& mean)
+// A power of two s with s <= largest < 2 s (0.5 for 0): numbers up to `largest` divided by it
+// are below 2, their differences below 4, so sums of their squares cannot overflow; dividing by
+// a power of two changes only exponents, so the results have the unscaled computation's bits
+// wherever that one does not overflow.
+double PowerOfTwoScale(double largest)
+{
+  int exponent = 0;
+  std::frexp(largest, &exponent);
+  return std::ldexp(1.0, exponent - 1);
+}
+
+// The mean as numpy computes it (sum, then divide), or, where that sum overflows, the sum of
+// the points divided first.
+Point MeanOf(const std::vector<Point>& points)
 {
   const double n = static_cast<double>(points.size());
-  mean.setZero();
+  Point mean = Point::Zero();
   for (const Point& p : points)
     mean += p;
   mean /= n;
+  if (!mean.allFinite())
+  {
+    mean.setZero();
+    for (const Point& p : points)
+      mean += p / n;
+  }
+  return mean;
+}
+
+// DIPY's upper-triangular "covariance" of the node's points (ddof 0), of the deviations from
+// `mean` divided by `scale` (a power of two, so the distances are those of the unscaled
+// deviations, bit for bit).
+Eigen::Matrix3d ScaledUpperCovariance(
+  const std::vector<Point>& points, const Point& mean, double scale)
+{
   Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
   for (const Point& p : points)
-    c += (p - mean) * (p - mean).transpose();
-  c /= n; // ddof = 0
+  {
+    const Point d = p / scale - mean / scale;
+    c += d * d.transpose();
+  }
+  c /= static_cast<double>(points.size());
   return c.triangularView<Eigen::Upper>();
 }
 
@@ -74,9 +103,15 @@ void GaussianWeights(NodeSamples& samples)
     std::fill(weights.begin(), weights.end(), 1.0);
     return;
   }
-  Point mean;
-  const Eigen::Matrix3d upper = UpperCovariance(points, mean);
-  if (upper.cwiseAbs().maxCoeff() <= kAllCloseAtol)
+  const Point mean = MeanOf(points);
+  double largest = 0.0;
+  for (const Point& p : points)
+    largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  const double scale = PowerOfTwoScale(largest);
+  const Eigen::Matrix3d upper = ScaledUpperCovariance(points, mean, scale);
+  // numpy.allclose(C, 0) on the unscaled C = upper scale^2 (the bound may overflow to Inf
+  // for tiny deviations, rightly: that C is ~0).
+  if (upper.cwiseAbs().maxCoeff() <= kAllCloseAtol / scale / scale)
   {
     std::fill(weights.begin(), weights.end(), 1.0 / static_cast<double>(n));
     return;
@@ -103,7 +138,7 @@ void GaussianWeights(NodeSamples& samples)
       inverse(varying[r], varying[c]) = subInverse(r, c);
   for (std::size_t f = 0; f < n; ++f)
   {
-    const Point d = points[f] - mean;
+    const Point d = points[f] / scale - mean / scale;
     // Never negative in exact arithmetic for a covariance's U^-1; clamped against rounding.
     weights[f] = std::sqrt(std::max(0.0, d.dot(inverse * d)));
   }
@@ -124,7 +159,9 @@ double Percentile(const std::vector<double>& sorted, double q)
   const std::size_t below = static_cast<std::size_t>(std::floor(position));
   const std::size_t above = std::min(below + 1, sorted.size() - 1);
   const double t = position - static_cast<double>(below);
-  return sorted[below] + t * (sorted[above] - sorted[below]);
+  const double a = sorted[below], b = sorted[above];
+  const double value = t == 0.0 ? a : a + t * (b - a);
+  return std::isfinite(value) ? value : (1.0 - t) * a + t * b; // b - a overflowed
 }
 
 NodeStatistics Summarize(NodeSamples& samples)
@@ -148,10 +185,8 @@ NodeStatistics Summarize(NodeSamples& samples)
     s.core /= static_cast<double>(values.size());
   s.fiberCount = sorted.size();
   if (sorted.empty())
-  {
-    s.mean = s.standardDeviation = s.median = s.percentile5 = s.percentile95 = kNaN;
-    return s;
-  }
+    return s; // every statistic 0, fiberCount 0
+
   // Only fibers of weight 0 have values here (the fibers on the mean have none): unweighted.
   const bool unweighted = !(weightSum > 0.0);
   const double share = 1.0 / static_cast<double>(sorted.size());
@@ -165,13 +200,21 @@ NodeStatistics Summarize(NodeSamples& samples)
   {
     s.mean = weighted / weightSum;
   }
+  // Deviations scaled by a power of two: no overflow of their squares (values ~1e200).
+  double largest = 0.0;
+  for (double v : sorted)
+    largest = std::max(largest, std::abs(v));
+  const double scale = PowerOfTwoScale(largest);
   double squares = 0.0;
   for (std::size_t f = 0; f < values.size(); ++f)
   {
+    const double d = values[f] / scale - s.mean / scale;
     if (std::isfinite(values[f]))
-      squares += (unweighted ? share : weights[f]) * (values[f] - s.mean) * (values[f] - s.mean);
+      squares += (unweighted ? share : weights[f]) * d * d;
   }
-  s.standardDeviation = std::sqrt(squares / (unweighted ? 1.0 : weightSum));
+  // At most twice the largest |value|: above DBL_MAX only for values near DBL_MAX.
+  s.standardDeviation = std::min(std::numeric_limits<double>::max(),
+    std::sqrt(squares / (unweighted ? 1.0 : weightSum)) * scale);
   std::sort(sorted.begin(), sorted.end());
   s.median = Percentile(sorted, 50.0);
   s.percentile5 = Percentile(sorted, 5.0);
@@ -202,7 +245,7 @@ std::vector<double> ArcPositions(const std::vector<Point>& polyline)
 {
   std::vector<double> position(polyline.size(), 0.0);
   for (std::size_t i = 1; i < polyline.size(); ++i)
-    position[i] = position[i - 1] + (polyline[i] - polyline[i - 1]).norm();
+    position[i] = position[i - 1] + Distance(polyline[i], polyline[i - 1]);
   return position;
 }
 

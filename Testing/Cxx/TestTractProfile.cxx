@@ -283,7 +283,41 @@ TEST(TractProfile, NodeStatisticsLeaveOutNaN)
   EXPECT_LT((s.core - Point(0, 1, 0)).norm(), 1e-15); // all three fibers' points
   const NodeStatistics empty = ProfileAtNode(b, 1, weights, scratch);
   EXPECT_EQ(empty.fiberCount, 0u);
-  EXPECT_TRUE(std::isnan(empty.mean));
+  EXPECT_EQ(empty.mean, 0.0); // never NaN: FiberCount 0 tells
+  EXPECT_EQ(empty.standardDeviation, 0.0);
+  EXPECT_EQ(empty.percentile95, 0.0);
+}
+
+// Coordinates and values of 1e200 (their squares overflow): finite weights and statistics, the
+// same as for the bundle scaled down by 2^-600 (an exact scaling), scaled back.
+TEST(TractProfile, HugeCoordinatesAndValuesStayFinite)
+{
+  const double big = std::ldexp(1.0, 660); // ~4.8e198
+  Bundle small, huge;
+  small.nodes = huge.nodes = 1;
+  small.points = { { 0.1, 0, 0 }, { -0.1, 0.1, 0 }, { 0, -0.1, 0.1 }, { 0, 0.05, -0.1 },
+    { 3, 2, 1 } };
+  small.values = { 1.0, 2.0, -3.0, 4.0, 0.5 };
+  small.fibers = huge.fibers = 5;
+  for (std::size_t f = 0; f < 5; ++f)
+  {
+    huge.points.push_back(small.points[f] * big);
+    huge.values.push_back(small.values[f] * big);
+  }
+  NodeSamples a, b;
+  const NodeStatistics s = ProfileNode(small, 0, a);
+  const NodeStatistics h = ProfileNode(huge, 0, b);
+  for (std::size_t f = 0; f < 5; ++f)
+    EXPECT_EQ(a.weights[f], b.weights[f]) << f;
+  EXPECT_EQ(h.mean, s.mean * big);
+  EXPECT_EQ(h.standardDeviation, s.standardDeviation * big);
+  EXPECT_EQ(h.percentile5, s.percentile5 * big);
+  EXPECT_TRUE(h.core.allFinite());
+  // Values at the top of the double range: still finite.
+  huge.values = { 1.7e308, -1.7e308, 1.7e308, -1.7e308, 1.0 };
+  const NodeStatistics top = ProfileNode(huge, 0, b);
+  EXPECT_TRUE(std::isfinite(top.mean) && std::isfinite(top.standardDeviation));
+  EXPECT_TRUE(std::isfinite(top.median) && std::isfinite(top.percentile5));
 }
 
 // A bundle through a linear field v = 2 x + 1, some fibers reversed: the profile is linear in
@@ -327,4 +361,21 @@ TEST(TractProfile, NonFiniteValueReachesItsSegmentsOnly)
   for (int k = 0; k < 9; ++k)
     EXPECT_EQ(std::isfinite(values[k]), finite[k]) << k;
   EXPECT_EQ(values[6], 7.0); // on the point x = 3, beside the Inf segment
+}
+
+// Fibers 1e200 long resample and orient as the same fibers scaled down (exact powers of two).
+TEST(TractProfile, HugeFibersResampleAndOrient)
+{
+  const double big = std::ldexp(1.0, 665);
+  OwnedFiber f = AlongX({ 0.0, 0.3, 2.0, 10.0 }, 1.0);
+  OwnedFiber h = f;
+  for (double& x : h.xyz)
+    x *= big;
+  std::vector<Point> a(5), b(5);
+  ASSERT_TRUE(ResampleFiber(f.View(), 5, a.data(), nullptr));
+  ASSERT_TRUE(ResampleFiber(h.View(), 5, b.data(), nullptr));
+  for (int k = 0; k < 5; ++k)
+    EXPECT_LT((b[k] / big - a[k]).norm(), 1e-14) << k;
+  EXPECT_NEAR(Distance(b[0], b[4]) / big, 10.0, 1e-14);
+  EXPECT_TRUE(ShouldFlipTowards(h.View(), Point(11.0, 1.0, 0.0) * big));
 }

@@ -1,7 +1,8 @@
 """DTI Tract Profile on bad input: no fibers, missing, multi-component and cell arrays (each
 error names what is wrong), fibers that cannot be resampled (skipped, counted, the profile of the
-rest unchanged), NaN and Inf values (left out per node, NaN statistics and a warning where no
-fiber has a value), absurd NumberOfNodes (clamped) and a NaN orientation point."""
+rest unchanged), NaN and Inf values (left out per node, statistics 0 and a warning where no
+fiber has a value), huge coordinates and values, absurd NumberOfNodes (clamped) and a NaN
+orientation point."""
 import numpy as np
 
 import dtitest
@@ -11,6 +12,7 @@ from vtkmodules.util.numpy_support import numpy_to_vtk
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
 simple = dtitest.load_plugin()
+STATISTICS = ("Mean", "StandardDeviation", "Median", "Percentile5", "Percentile95")
 
 
 def straight(i, n=6):
@@ -90,7 +92,21 @@ profile, table, core, log = run(
     pt.polydata_of(good, {"V": [np.full(len(v), np.nan) for v in values]}),
     Scalars=["POINTS", "V"])
 check("have no finite value" in log and np.all(table["FiberCount"] == 0) and
-      np.all(np.isnan(table["Mean"])), "no finite value anywhere: NaN statistics, a warning")
+      all(np.all(table[c] == 0) for c in STATISTICS),
+      "no finite value anywhere: statistics 0, FiberCount 0, a warning")
+
+# Huge coordinates and values (their squares overflow): finite, the small bundle's profile
+# scaled (2^660 ~ 4.8e198 is an exact scaling).
+big = 2.0 ** 660
+small = run(pt.polydata_of(good, {"V": values}), Scalars=["POINTS", "V"])[1]
+profile, table, core, log = run(pt.polydata_of([f * big for f in good],
+                                               {"V": [v * big for v in values]}),
+                                Scalars=["POINTS", "V"])
+check(all(np.all(np.isfinite(table[c])) for c in pt.COLUMNS), "coordinates and values 5e198: "
+      "finite")
+check_close("5e198: the profile scaled", table["Mean"] / big, small["Mean"], 1e-12)
+check_close("5e198: the spread scaled", table["StandardDeviation"] / big,
+            small["StandardDeviation"], 1e-12)
 
 # Absurd parameters.
 for asked, rows in ((0, 2), (-5, 2), (10 ** 9, 10000)):
