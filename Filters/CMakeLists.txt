@@ -19,10 +19,12 @@ vtk_module_add_module(DTIFibers::Filters
     vtkDTINiftiReaderValues.h
     vtkDTITractProfileOutput.h
     vtkDTIFiberSelectionRegions.h
+    vtkDTIFiberSelectionCopy.h
   SOURCES
     vtkDTISpiralCurlChecks.cxx
     vtkDTITractProfileOutput.cxx
     vtkDTIFiberSelectionRegions.cxx # implicit functions and label images as dti::Region
+    vtkDTIFiberSelectionCopy.cxx # kept fibers' tuples copied in parallel runs
     vtkDTIParallel.cxx # selects the threaded SMP backend when the library loads
   PRIVATE_CLASSES
     vtkDTITensorArrays

@@ -1,6 +1,8 @@
 #include "vtkDTIFiberSelection.h"
 
 #include "DTIRegion.h"
+#include "vtkDTIArrayMemory.h"
+#include "vtkDTIFiberSelectionCopy.h"
 #include "vtkDTIFiberSelectionRegions.h"
 
 #include <vtkCellArray.h>
@@ -26,6 +28,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <new>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -39,6 +42,9 @@ vtkCxxSetObjectMacro(vtkDTIFiberSelection, EndRegion, vtkImplicitFunction);
 
 namespace
 {
+using dtivtk::selection::AppendRun;
+using dtivtk::selection::TupleRun;
+
 // Whether the fiber's point ids are first, first + 1, ... (as DTI Fiber Tracking and the
 // tractogram readers write them): then its points are read in place.
 template <typename Id>
@@ -111,23 +117,6 @@ struct SelectWork
   }
 };
 
-// Runs of consecutive source ids, copied with one InsertTuples each.
-struct Runs
-{
-  std::vector<std::pair<vtkIdType, vtkIdType>> runs; // (source start, length)
-  vtkIdType total = 0;
-  void Add(vtkIdType start, vtkIdType length)
-  {
-    if (length <= 0)
-      return;
-    if (!runs.empty() && runs.back().first + runs.back().second == start)
-      runs.back().second += length;
-    else
-      runs.emplace_back(start, length);
-    total += length;
-  }
-};
-
 // Calls work(offsets, connectivity) with the cell array's own id storage (32 or 64 bits).
 template <typename Work>
 void WithLineIds(vtkCellArray* lines, Work&& work)
@@ -141,7 +130,8 @@ void WithLineIds(vtkCellArray* lines, Work&& work)
 // The source point runs and cell runs of the kept fibers, and their lengths, in input order.
 template <typename Id>
 void CollectRuns(const Id* offsets, const Id* connectivity, const std::vector<unsigned char>& keep,
-  vtkIdType firstLineId, Runs& points, Runs& cells, std::vector<vtkIdType>& lengths)
+  vtkIdType firstLineId, std::vector<TupleRun>& points, std::vector<TupleRun>& cells,
+  std::vector<vtkIdType>& lengths)
 {
   for (std::size_t f = 0; f < keep.size(); ++f)
   {
@@ -150,13 +140,36 @@ void CollectRuns(const Id* offsets, const Id* connectivity, const std::vector<un
     const vtkIdType count = offsets[f + 1] - offsets[f];
     const Id* ids = connectivity + offsets[f];
     if (count > 0 && Contiguous(ids, count))
-      points.Add(ids[0], count);
+      AppendRun(points, ids[0], count);
     else
       for (vtkIdType j = 0; j < count; ++j)
-        points.Add(ids[j], 1);
-    cells.Add(firstLineId + static_cast<vtkIdType>(f), 1);
+        AppendRun(points, ids[j], 1);
+    AppendRun(cells, firstLineId + static_cast<vtkIdType>(f), 1);
     lengths.push_back(count);
   }
+}
+
+// Lines of the given lengths over points 0, 1, 2, ... (each fiber its own points), with ids in
+// IdArray's type (32 bits while they fit, as DTI Fiber Tracking writes them).
+template <typename IdArray>
+vtkSmartPointer<vtkCellArray> OwnPointLines(const std::vector<vtkIdType>& lengths, vtkIdType total)
+{
+  using Id = typename IdArray::ValueType;
+  vtkNew<IdArray> offsets, connectivity;
+  offsets->SetNumberOfTuples(static_cast<vtkIdType>(lengths.size()) + 1);
+  Id* o = offsets->GetPointer(0);
+  o[0] = 0;
+  for (std::size_t f = 0; f < lengths.size(); ++f)
+    o[f + 1] = o[f] + static_cast<Id>(lengths[f]);
+  dtivtk::AllocateTuples(connectivity, total); // huge pages; std::bad_alloc when short
+  Id* c = connectivity->GetPointer(0);
+  vtkSMPTools::For(0, total, [c](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+      c[i] = static_cast<Id>(i);
+  });
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  lines->SetData(offsets, connectivity);
+  return lines;
 }
 
 } // namespace
@@ -337,51 +350,25 @@ bool vtkDTIFiberSelection::Decide(
 void vtkDTIFiberSelection::Extract(
   vtkPolyData* input, const std::vector<unsigned char>& keep, vtkPolyData* output)
 {
-  Runs pointRuns, cellRuns;
+  std::vector<TupleRun> pointRuns, cellRuns;
   std::vector<vtkIdType> lengths;
   WithLineIds(input->GetLines(), [&](const auto* offsets, const auto* connectivity) {
     CollectRuns(offsets, connectivity, keep, input->GetNumberOfVerts(), pointRuns, cellRuns,
       lengths);
   });
-  // Points and point arrays: one InsertTuples per run of consecutive source points.
+  const vtkIdType total = dtivtk::selection::TotalOf(pointRuns);
   vtkNew<vtkPoints> points;
-  points->SetDataType(input->GetPoints() ? input->GetPoints()->GetDataType() : VTK_FLOAT);
-  points->SetNumberOfPoints(pointRuns.total);
-  vtkPointData* outPoints = output->GetPointData();
-  outPoints->CopyAllOn();
-  outPoints->CopyAllocate(input->GetPointData(), pointRuns.total);
-  vtkIdType at = 0;
-  for (const auto& [start, length] : pointRuns.runs)
+  if (input->GetPoints())
   {
-    points->GetData()->InsertTuples(at, length, start, input->GetPoints()->GetData());
-    outPoints->CopyData(input->GetPointData(), at, length, start);
-    at += length;
+    vtkAbstractArray* xyz = dtivtk::selection::NewCopyByRuns(input->GetPoints()->GetData(), pointRuns);
+    points->SetData(vtkDataArray::SafeDownCast(xyz));
+    xyz->Delete();
   }
   output->SetPoints(points);
-  // Cell arrays of the kept lines, in order.
-  vtkCellData* outCells = output->GetCellData();
-  outCells->CopyAllOn();
-  outCells->CopyAllocate(input->GetCellData(), cellRuns.total);
-  at = 0;
-  for (const auto& [start, length] : cellRuns.runs)
-  {
-    outCells->CopyData(input->GetCellData(), at, length, start);
-    at += length;
-  }
-  // Each output fiber has its own points: connectivity 0, 1, 2, ...
-  vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetNumberOfTuples(static_cast<vtkIdType>(lengths.size()) + 1);
-  connectivity->SetNumberOfTuples(pointRuns.total);
-  vtkIdType* o = offsets->GetPointer(0);
-  o[0] = 0;
-  for (std::size_t f = 0; f < lengths.size(); ++f)
-    o[f + 1] = o[f] + lengths[f];
-  vtkIdType* c = connectivity->GetPointer(0);
-  for (vtkIdType i = 0; i < pointRuns.total; ++i)
-    c[i] = i;
-  vtkNew<vtkCellArray> lines;
-  lines->SetData(offsets, connectivity);
-  output->SetLines(lines);
+  dtivtk::selection::CopyAttributesByRuns(input->GetPointData(), output->GetPointData(), pointRuns);
+  dtivtk::selection::CopyAttributesByRuns(input->GetCellData(), output->GetCellData(), cellRuns);
+  output->SetLines(total < VTK_INT_MAX ? OwnPointLines<vtkTypeInt32Array>(lengths, total)
+                                       : OwnPointLines<vtkTypeInt64Array>(lengths, total));
 }
 
 int vtkDTIFiberSelection::RequestData(
@@ -429,7 +416,17 @@ int vtkDTIFiberSelection::RequestData(
   }
   else
   {
-    this->Extract(input, keep, output);
+    try
+    {
+      this->Extract(input, keep, output);
+    }
+    catch (const std::bad_alloc&)
+    {
+      output->Initialize();
+      vtkErrorMacro("Not enough memory for the " << kept << " selected fibers' points and "
+                                                 << "arrays: the output is empty.");
+      return 1;
+    }
     output->GetFieldData()->PassData(input->GetFieldData());
   }
   AddCount(output->GetFieldData(), "SelectedCount", kept);
