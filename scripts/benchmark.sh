@@ -20,6 +20,9 @@
 #                                        --plot TABLE PNG draws the figure)
 #   ./scripts/benchmark.sh tract-profile -> docs/bundles.md DTI Tract Profile timing (printed: the
 #                                        filter on all threads and on one, DIPY's afq_profile)
+#   ./scripts/benchmark.sh fiber-selection -> docs/bundles.md DTI Fiber Selection timing (printed:
+#                                        1M fibers x 100 points, the filter on 2 and 1 threads,
+#                                        the core's BenchRegion, MRtrix3 tckedit on a .tck)
 #   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
 #   ./scripts/benchmark.sh shadow-map -> docs/rendering.md shadow map size table (printed) and
 #                                        docs/shadow-map-accuracy.png
@@ -77,6 +80,12 @@ case "$which" in
   tract-profile)
     pvpython --dr "$DTI_ROOT/Testing/Benchmarks/tract_profile.py" \
       --plugin "$(dti_plugin)" "$@" ;;
+  fiber-selection)
+    for threads in 2 1; do
+      pvpython "$DTI_ROOT/Testing/Benchmarks/fiber_selection.py" --plugin "$(dti_plugin)" \
+        --threads "$threads" "$@"
+    done
+    "$DTI_BUILD/bin/BenchRegion" ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
-  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|tensor-fit|tract-profile|rendering|shadow-map [arguments]" >&2; exit 2 ;;
+  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|tensor-fit|tract-profile|fiber-selection|rendering|shadow-map [arguments]" >&2; exit 2 ;;
 esac
