@@ -15,14 +15,6 @@
 
 namespace dti
 {
-namespace
-{
-inline double Clamp01(double x)
-{
-  return std::min(std::max(x, 0.0), 1.0);
-}
-} // namespace
-
 Measures ComputeMeasures(const Vector3& sortedEigenvalues)
 {
   Measures r; // defaults: the isotropic limit (cs = 1, ln_i = 1/3), valid
@@ -57,35 +49,26 @@ Measures ComputeMeasures(const Vector3& sortedEigenvalues)
   // Negative beyond rounding only: l3 = -1e-20 next to l1 = 1e-3 is a zero (DTIMeasures.h).
   r.nonPositive = IsNegativeEigenvalue(l3, Vector3(l1, l2, l3));
 
-  const double c1 = std::max(l1, 0.0);
-  if (c1 == 0.0)
+  const ShapeRatios shape = RatiosOf(l1, l2, l3);
+  if (!shape.positive)
   {
     return r; // zero or negative semi-definite: the isotropic limit
   }
-  const double n2 = std::max(l2, 0.0) / c1;
-  const double n3 = std::max(l3, 0.0) / c1;
-  const double s = 1.0 + n2 + n3;
-  const double inv = 1.0 / s;
-
-  const double d12 = 1.0 - n2;
-  const double d23 = n2 - n3;
-  const double d13 = 1.0 - n3;
-  const double sq = d12 * d12 + d23 * d23 + d13 * d13;
-  const double j = 1.0 + n2 * n2 + n3 * n3;
-
-  r.cl = Clamp01(d12 * inv);
-  r.cp = Clamp01(2.0 * d23 * inv);
-  r.cs = Clamp01(3.0 * n3 * inv);
-  r.fa = Clamp01(std::sqrt(sq / (2.0 * j)));
-  const double rootSq = std::sqrt(sq);
-  r.ra = Clamp01(rootSq * (std::sqrt(0.5) * inv));
-  r.normalized = Vector3(inv, Clamp01(n2 * inv), Clamp01(n3 * inv));
+  const double c1 = l1; // > 0 here
+  const double s = 1.0 + shape.n2 + shape.n3;
+  r.cl = LinearAnisotropyOf(shape);
+  r.cp = PlanarAnisotropyOf(shape);
+  r.cs = SphericalAnisotropyOf(shape);
+  r.fa = FractionalAnisotropyOf(shape);
+  const double rootSq = std::sqrt(SpreadOf(shape));
+  r.ra = Clamp01(rootSq * (std::sqrt(0.5) * shape.inv));
+  r.normalized = NormalizedEigenvaluesOf(shape);
 
   r.mu1 = c1 * (s / 3.0);
   // mu2 and j4 may overflow to Inf (never NaN: no Inf * 0) for eigenvalues beyond ~1e154.
   const double rootMu2 = c1 * rootSq / 3.0;
   r.mu2 = rootMu2 * rootMu2;
-  r.j4 = (c1 * c1) * j;
+  r.j4 = (c1 * c1) * SquaresOf(shape);
   return r;
 }
 

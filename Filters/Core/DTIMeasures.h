@@ -63,6 +63,83 @@ inline bool IsNegativeEigenvalue(double lambda, const Vector3& l)
   return lambda < -EigenvalueZeroTolerance(l);
 }
 
+/// Table 1 and Eq. (1) in ratios to the largest eigenvalue: the one home of these formulas
+/// (ComputeMeasures, the tracker's fallback path in DTIPrincipalDirection.h and the spiral
+/// curl's amplitudes use them). From sorted eigenvalues clamped at 0 (see the file comment):
+/// n2 = max(l2, 0) / max(l1, 0), n3 likewise, inv = 1 / (1 + n2 + n3) = l1 / (3 mu1);
+/// `positive` is false for a zero or negative semi-definite tensor (the isotropic limit), and
+/// then the measures below must not be used.
+struct ShapeRatios
+{
+  double n2 = 0.0;
+  double n3 = 0.0;
+  double inv = 1.0;
+  bool positive = false;
+};
+
+inline ShapeRatios RatiosOf(double l1, double l2, double l3)
+{
+  ShapeRatios r;
+  const double c1 = std::max(l1, 0.0);
+  if (!(c1 > 0.0) || !std::isfinite(c1))
+  {
+    return r;
+  }
+  r.n2 = std::max(l2, 0.0) / c1;
+  r.n3 = std::max(l3, 0.0) / c1;
+  r.inv = 1.0 / (1.0 + r.n2 + r.n3);
+  r.positive = true;
+  return r;
+}
+
+inline double Clamp01(double x)
+{
+  return std::min(std::max(x, 0.0), 1.0);
+}
+
+/// S = (1 - n2)^2 + (n2 - n3)^2 + (1 - n3)^2 = 9 mu2 / l1^2.
+inline double SpreadOf(const ShapeRatios& r)
+{
+  const double d12 = 1.0 - r.n2, d23 = r.n2 - r.n3, d13 = 1.0 - r.n3;
+  return d12 * d12 + d23 * d23 + d13 * d13;
+}
+
+/// J = 1 + n2^2 + n3^2 = J4 / l1^2.
+inline double SquaresOf(const ShapeRatios& r)
+{
+  return 1.0 + r.n2 * r.n2 + r.n3 * r.n3;
+}
+
+/// FA = 3 / sqrt(2) sqrt(mu2 / J4) = sqrt(S / (2 J)).
+inline double FractionalAnisotropyOf(const ShapeRatios& r)
+{
+  return Clamp01(std::sqrt(SpreadOf(r) / (2.0 * SquaresOf(r))));
+}
+
+/// cl = (l1 - l2) / (3 mu1)
+inline double LinearAnisotropyOf(const ShapeRatios& r)
+{
+  return Clamp01((1.0 - r.n2) * r.inv);
+}
+
+/// cp = 2 (l2 - l3) / (3 mu1)
+inline double PlanarAnisotropyOf(const ShapeRatios& r)
+{
+  return Clamp01(2.0 * (r.n2 - r.n3) * r.inv);
+}
+
+/// cs = 3 l3 / (3 mu1)
+inline double SphericalAnisotropyOf(const ShapeRatios& r)
+{
+  return Clamp01(3.0 * r.n3 * r.inv);
+}
+
+/// Eq. (1): ln_i = l_i / (l1 + l2 + l3).
+inline Vector3 NormalizedEigenvaluesOf(const ShapeRatios& r)
+{
+  return Vector3(r.inv, Clamp01(r.n2 * r.inv), Clamp01(r.n3 * r.inv));
+}
+
 struct Measures
 {
   double cl = 0.0;

@@ -22,6 +22,7 @@
 #pragma once
 
 #include "DTIEigenSystem.h"
+#include "DTIMeasures.h"
 #include "DTITensor.h" // ReadTensor
 
 #include <Eigen/Geometry>
@@ -55,23 +56,12 @@ struct PrincipalDirection
 
 namespace detail
 {
-// FA and cl of sorted eigenvalues, clamped at 0, with the formulas of DTIMeasures.cxx.
+// FA and cl of sorted eigenvalues, clamped at 0: Table 1 as DTIMeasures.h defines it.
 inline void ShapeOf(double l1, double l2, double l3, PrincipalDirection& out)
 {
-  const double c1 = std::max(l1, 0.0);
-  if (!(c1 > 0.0))
-  {
-    out.fa = 0.0;
-    out.cl = 0.0;
-    return;
-  }
-  const double n2 = std::max(l2, 0.0) / c1;
-  const double n3 = std::max(l3, 0.0) / c1;
-  const double d12 = 1.0 - n2, d23 = n2 - n3, d13 = 1.0 - n3;
-  const double sq = d12 * d12 + d23 * d23 + d13 * d13;
-  const double j = 1.0 + n2 * n2 + n3 * n3;
-  out.fa = std::min(1.0, std::sqrt(sq / (2.0 * j)));
-  out.cl = std::min(1.0, std::max(0.0, d12 / (1.0 + n2 + n3)));
+  const ShapeRatios r = RatiosOf(l1, l2, l3);
+  out.fa = r.positive ? FractionalAnisotropyOf(r) : 0.0;
+  out.cl = r.positive ? LinearAnisotropyOf(r) : 0.0;
 }
 
 inline void Fallback(const double t[6], PrincipalDirection& out)

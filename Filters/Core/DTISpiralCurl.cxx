@@ -1,6 +1,8 @@
 // DTISpiralCurl.cxx: spiral curls of one fiber (see DTISpiralCurl.h for every rule).
 #include "DTISpiralCurl.h"
 
+#include "DTIMeasures.h"
+
 #include "DTIRandom.h"
 
 #include "DTIEigenSystem.h"
@@ -188,41 +190,25 @@ inline bool AmplitudesOf(
   const Parameters& p, const Vector3& sortedEigenvalues, double& a2, double& a3)
 {
   a2 = a3 = 0.0;
-  // Eigenvalues clamped at 0 (DTIMeasures.h) and divided by the largest: no overflow for any
-  // finite tensor, no division by zero.
-  const double c1 = std::max(sortedEigenvalues[0], 0.0);
-  if (!(c1 > 0.0) || !std::isfinite(c1))
+  // Eq. (1) of the eigenvalues clamped at 0, in ratios to the largest (DTIMeasures.h): no
+  // overflow for any finite tensor, no division by zero.
+  const ShapeRatios shape = RatiosOf(sortedEigenvalues[0], sortedEigenvalues[1], sortedEigenvalues[2]);
+  if (!shape.positive)
   {
     return false;
   }
-  const double c2 = std::max(sortedEigenvalues[1], 0.0);
-  const double c3 = std::max(sortedEigenvalues[2], 0.0);
-  double ln2, ln3;
-  if (c1 > 1e-300 && c1 < 1e300)
-  {
-    const double inverse = 1.0 / (c1 + c2 + c3); // c2, c3 <= c1: no overflow
-    ln2 = c2 * inverse;
-    ln3 = c3 * inverse;
-  }
-  else
-  {
-    const double r2 = c2 / c1;
-    const double r3 = c3 / c1;
-    const double sum = 1.0 + r2 + r3;
-    ln2 = r2 / sum;
-    ln3 = r3 / sum;
-  }
+  const Vector3 ln = NormalizedEigenvaluesOf(shape);
   if (p.mapping == AmplitudeMapping::CpRange)
   {
-    const double cp = 2.0 * (ln2 - ln3);
+    const double cp = PlanarAnisotropyOf(shape);
     const double s = std::min(1.0, std::max(0.0, (cp - p.cpLow) / (p.cpHigh - p.cpLow)));
-    a2 = p.amplitude * (ln3 + 0.5 * s);
+    a2 = p.amplitude * (ln[2] + 0.5 * s);
   }
   else
   {
-    a2 = p.amplitude * ln2;
+    a2 = p.amplitude * ln[1];
   }
-  a3 = p.amplitude * ln3;
+  a3 = p.amplitude * ln[2];
   return true;
 }
 } // namespace

@@ -17,7 +17,7 @@ parser.add_argument("--plugin", required=True)
 parser.add_argument("--rounds", type=int, default=3)
 parser.add_argument("--dimensions", type=int, nargs=3, default=[96, 112, 96])
 args = parser.parse_args()
-simple.LoadPlugin(args.plugin, remote=False, ns=globals())
+simple.LoadPlugin(args.plugin, remote=False, ns=vars(simple))
 
 phantom = simple.DTIPhantom(Pattern="Brain-like", Dimensions=args.dimensions)
 phantom.UpdatePipeline()
