@@ -276,6 +276,11 @@ int vtkDTITractProfile::RequestData(
     return 0;
   }
   std::string why;
+  if (!this->CheckParameters(why))
+  {
+    vtkErrorMacro("Cannot profile the bundle: " << why << ".");
+    return 0;
+  }
   vtkDataArray* scalars = this->SelectScalars(inputVector, input, why);
   // Resampled points and values of every fiber (the rest is per node or per fiber byte).
   const double bytes =
@@ -321,6 +326,30 @@ int vtkDTITractProfile::RequestData(
     coreFiber->GetFieldData(), skipped, flipped, scalars->GetName());
   this->UpdateProgress(1.0);
   return 1;
+}
+
+bool vtkDTITractProfile::CheckParameters(std::string& error) const
+{
+  if (this->NumberOfNodes < 2 || this->NumberOfNodes > 10000)
+  {
+    error = "NumberOfNodes is " + std::to_string(this->NumberOfNodes) + ", expected 2 to 10000";
+    return false;
+  }
+  if (this->Orientation != ORIENT_AS_FIRST_FIBER && this->Orientation != ORIENT_TOWARDS_POINT)
+  {
+    error = "Orientation is " + std::to_string(this->Orientation) +
+      ", expected 0 (As First Fiber) or 1 (Towards Point)";
+    return false;
+  }
+  const double* p = this->OrientTowards;
+  if (this->Orientation == ORIENT_TOWARDS_POINT &&
+    !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+  {
+    error = "OrientTowards has a NaN or infinite coordinate, expected a point to orient the "
+            "fibers towards";
+    return false;
+  }
+  return true;
 }
 
 void vtkDTITractProfile::WarnAboutInput(

@@ -57,19 +57,21 @@ public:
   };
 
   ///@{
-  /// Nodes per fiber (and rows of the table), 2 to 10000. Default 100 (AFQ's and DIPY's).
-  vtkSetClampMacro(NumberOfNodes, int, 2, 10000);
+  /// Nodes per fiber (and rows of the table), 2 to 10000 (other values: an error when the
+  /// filter runs). Default 100 (AFQ's and DIPY's).
+  vtkSetMacro(NumberOfNodes, int);
   vtkGetMacro(NumberOfNodes, int);
   ///@}
 
   ///@{
-  /// ORIENT_AS_FIRST_FIBER (default) or ORIENT_TOWARDS_POINT.
-  vtkSetClampMacro(Orientation, int, ORIENT_AS_FIRST_FIBER, ORIENT_TOWARDS_POINT);
+  /// ORIENT_AS_FIRST_FIBER (default) or ORIENT_TOWARDS_POINT (other values: an error).
+  vtkSetMacro(Orientation, int);
   vtkGetMacro(Orientation, int);
   ///@}
 
   ///@{
-  /// The point that ORIENT_TOWARDS_POINT orients the fibers towards (world coordinates).
+  /// The point that ORIENT_TOWARDS_POINT orients the fibers towards (world coordinates;
+  /// finite, or an error with that orientation).
   vtkSetVector3Macro(OrientTowards, double);
   vtkGetVector3Macro(OrientTowards, double);
   ///@}
@@ -93,6 +95,9 @@ protected:
   /// resampled left out); false when aborted.
   bool ResampleFibers(vtkPolyData* input, vtkDataArray* scalars, dti::profile::Bundle& bundle,
     vtkIdType& flipped);
+
+  /// False, with `error`, for a NumberOfNodes, Orientation or OrientTowards out of range.
+  bool CheckParameters(std::string& error) const;
 
   /// Warnings about skipped fibers and non-finite values.
   void WarnAboutInput(vtkIdType fibers, vtkIdType skipped, vtkDataArray* scalars);

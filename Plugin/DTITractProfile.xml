@@ -52,7 +52,7 @@
         <Documentation>
           Points each fiber is resampled to, at equal arc length (ends kept): the rows of the
           profile. 100 is AFQ's and DIPY's default. Allowed: 2 to 10000 (the slider shows up to
-          1000).
+          1000); other values give an error.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Orientation" command="SetOrientation" number_of_elements="1"
@@ -74,7 +74,7 @@
         command="SetOrientTowards" number_of_elements="3" default_values="0 0 0">
         <Documentation>
           The point (world coordinates, mm) whose nearer fiber ends become node 0 with
-          Orientation Towards Point.
+          Orientation Towards Point (a NaN or infinite coordinate gives an error).
         </Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

@@ -1,8 +1,8 @@
 """DTI Tract Profile on bad input: no fibers, missing, multi-component and cell arrays (each
 error names what is wrong), fibers that cannot be resampled (skipped, counted, the profile of the
 rest unchanged), NaN and Inf values (left out per node, statistics 0 and a warning where no
-fiber has a value), huge coordinates and values, absurd NumberOfNodes (clamped) and a NaN
-orientation point."""
+fiber has a value), huge coordinates and values, NumberOfNodes and Orientation out of range
+and a NaN orientation point (errors)."""
 import numpy as np
 
 import dtitest
@@ -109,13 +109,21 @@ check_close("5e198: the spread scaled", table["StandardDeviation"] / big,
             small["StandardDeviation"], 1e-12)
 
 # Absurd parameters.
-for asked, rows in ((0, 2), (-5, 2), (10 ** 9, 10000)):
-    profile, table, core, log = run(pt.polydata_of(good, {"V": values}),
-                                    Scalars=["POINTS", "V"], NumberOfNodes=asked)
-    check(len(table["Node"]) == rows and "ERR" not in log,
-          "NumberOfNodes %d: clamped to %d rows" % (asked, rows))
-profile, table, core, log = run(pt.polydata_of(good, {"V": values}), Scalars=["POINTS", "V"],
-                                Orientation=1, OrientTowards=[np.nan, 0.0, 0.0])
-check(np.all(np.isfinite(table["Mean"])) and pt.field_value(profile, "FlippedFibers") == 0,
-      "a NaN orientation point flips nothing, the profile stays finite")
+data = pt.polydata_of(good, {"V": values})
+for asked in (0, 1, 10001, 10 ** 9, -5):
+    expect_error("NumberOfNodes %d" % asked, data, "NumberOfNodes is %d, expected 2 to 10000"
+                 % asked, Scalars=["POINTS", "V"], NumberOfNodes=asked)
+for asked, rows in ((2, 2), (10000, 10000)):
+    profile, table, core, log = run(data, Scalars=["POINTS", "V"], NumberOfNodes=asked)
+    check(len(table["Node"]) == rows and "ERR" not in log, "NumberOfNodes %d: %d rows"
+          % (asked, rows))
+for asked in (-1, 2):
+    expect_error("Orientation %d" % asked, data, "Orientation is %d" % asked,
+                 Scalars=["POINTS", "V"], Orientation=asked)
+expect_error("NaN orientation point", data, "OrientTowards has a NaN", Scalars=["POINTS", "V"],
+             Orientation=1, OrientTowards=[np.nan, 0.0, 0.0])
+profile, table, core, log = run(data, Scalars=["POINTS", "V"], Orientation=0,
+                                OrientTowards=[np.nan, 0.0, 0.0])
+check("ERR" not in log and len(table["Node"]) == 100,
+      "a NaN orientation point is not used As First Fiber: no error")
 dtitest.finish()
