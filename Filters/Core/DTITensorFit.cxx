@@ -57,14 +57,18 @@ int DirectionRank(const std::vector<Row>& rows)
 
 bool CheckOptions(const Options& o, std::string& error)
 {
+  const bool nonLinear = o.method == Method::NLLS || o.method == Method::RESTORE;
   if (o.method != Method::OLS && o.method != Method::WLS && o.method != Method::IWLS &&
-    o.method != Method::NLLS)
+    !nonLinear)
     error = "unknown fit method " + std::to_string(static_cast<int>(o.method)) +
-      " (expected OLS 0, WLS 1, IWLS 2 or NLLS 3)";
+      " (expected OLS 0, WLS 1, IWLS 2, NLLS 3 or RESTORE 4)";
   else if (o.method == Method::IWLS && (o.iterations < 1 || o.iterations > 100))
     error = "Iterations is " + std::to_string(o.iterations) + " (expected 1 to 100)";
-  else if (o.method == Method::NLLS && (o.nllsIterations < 1 || o.nllsIterations > 10000))
+  else if (nonLinear && (o.nllsIterations < 1 || o.nllsIterations > 10000))
     error = "NLLS iterations is " + std::to_string(o.nllsIterations) + " (expected 1 to 10000)";
+  else if (o.method == Method::RESTORE && !(o.noiseSigma > 0 && std::isfinite(o.noiseSigma)))
+    error = "RESTORE's noise sigma is " + Number(o.noiseSigma) +
+      " (expected the noise's standard deviation, > 0, in the signals' units)";
   else if (!std::isfinite(o.b0Threshold) || o.b0Threshold < 0)
     error = "b0 threshold is " + Number(o.b0Threshold) + " (expected a finite value >= 0 s/mm^2)";
   else if (!std::isfinite(o.maximumB) || o.maximumB < 0)
@@ -320,8 +324,11 @@ void Fitter::Fit(const double* signals, Workspace& ws, Result& out) const
   }
   // NLLS: the same volumes as the log fit (a zero or negative value in a DWI is a dropout or a
   // clipped background, not a measurement to pull the fit towards), unit weights on S.
-  if (method == Method::NLLS)
+  if (method == Method::NLLS || method == Method::RESTORE)
     RefineNonLinear(data, ws, data.options.nllsIterations, p);
+  int fitted = static_cast<int>(usable);
+  if (method == Method::RESTORE && !RefineRobust(data, ws, p, fitted))
+    return;
   if (!p.allFinite() || !ModelSignals(data, p, ws))
     return;
   const double s0 = std::exp(p[6]);
@@ -331,7 +338,7 @@ void Fitter::Fit(const double* signals, Workspace& ws, Result& out) const
   const Tensor d = TensorOf(p.data(), data.bScale);
   out.d = d;
   out.s0 = s0;
-  out.residual = std::sqrt(sum / static_cast<double>(usable)) / s0;
+  out.residual = std::sqrt(sum / static_cast<double>(fitted)) / s0;
   out.status = PositiveSemiDefinite(d) ? Status::Ok : Status::NonPositiveDefinite;
 }
 

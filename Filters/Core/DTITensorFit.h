@@ -25,7 +25,8 @@ enum class Method : int
   OLS = 0,  ///< linear least squares on log S
   WLS = 1,  ///< weighted linear least squares, weights S^2 from a first OLS fit
   IWLS = 2, ///< iterated WLS (MRtrix3 dwi2tensor's default: weights from the previous fit)
-  NLLS = 3  ///< non-linear least squares on S (Levenberg-Marquardt from the WLS fit)
+  NLLS = 3, ///< non-linear least squares on S (Levenberg-Marquardt from the WLS fit)
+  RESTORE = 4 ///< NLLS with outlier rejection (Chang et al. 2005; needs Options::noiseSigma)
 };
 
 enum class Status : std::uint8_t
@@ -49,6 +50,9 @@ struct Options
   double b0Threshold = 10.0;   ///< s/mm^2: volumes at or below are b = 0
   double maximumB = 0.0;       ///< s/mm^2, 0: all shells; else volumes with b > this are left out
   int nllsIterations = 50;     ///< NLLS: Levenberg-Marquardt iterations at most
+  /// RESTORE: the noise's standard deviation in signal units (> 0); residuals beyond 3 of it
+  /// are outliers.
+  double noiseSigma = 0.0;
   /// FitBatch: one voxel at a time (Fit) even where the CPU has AVX2 and FMA, for the same bits
   /// on every CPU (the AVX2 kernel's differ from Fit's in the last bits).
   bool portableKernel = false;

@@ -46,7 +46,8 @@ void Assemble(const LaneResults& r, int v, double bScale, Result& out)
 void Fitter::FitBatch(const double* signals, std::size_t count, Workspace& ws, Result* out) const
 {
   const LaneKernel kernel = this->D ? ChooseKernel(this->D->options) : nullptr;
-  if (!kernel || this->D->options.method == Method::NLLS)
+  if (!kernel || this->D->options.method == Method::NLLS ||
+    this->D->options.method == Method::RESTORE)
   {
     for (std::size_t v = 0; v < count; ++v)
       this->Fit(signals + v * static_cast<std::size_t>(this->Volumes), ws, out[v]);
@@ -91,7 +92,8 @@ void Fitter::FitBatch(const double* signals, std::size_t count, Workspace& ws, R
 std::string Fitter::BatchKernel() const
 {
   const Options options = this->D ? this->D->options : Options();
-  return ChooseKernel(options) && options.method != Method::NLLS ? "avx2-fma" : "one voxel a call";
+  const bool linear = options.method != Method::NLLS && options.method != Method::RESTORE;
+  return ChooseKernel(options) && linear ? "avx2-fma" : "one voxel a call";
 }
 } // namespace fit
 } // namespace dti

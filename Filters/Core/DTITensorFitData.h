@@ -50,13 +50,15 @@ struct Fitter::Workspace
   std::vector<double> w;       ///< weight per kept volume, 0 = not used
   std::vector<double> f;       ///< model signal (or its log), per kept volume
   std::vector<double> ok;      ///< 1 where the signal is usable (> 0, finite), else 0
+                               ///< (RESTORE: its robust weights, then 0 for outliers)
+  std::vector<double> usable;  ///< RESTORE: ok as it was before the robust weights
   std::vector<double> t;       ///< scratch, per kept volume
   std::vector<double> lanes;   ///< the batched fit's scratch (DTITensorFitLanes.h), 5 n kLanes
   void Size(std::size_t n)
   {
     if (y.size() != n)
     {
-      for (std::vector<double>* v : { &y, &s, &w, &f, &ok, &t })
+      for (std::vector<double>* v : { &y, &s, &w, &f, &ok, &t, &usable })
         v->assign(n, 0.0);
     }
   }
@@ -88,6 +90,11 @@ constexpr double kPivotTolerance = 1e-13;
 /// volumes with w > 0 (finite signals). False when no step could be evaluated (p unchanged).
 bool RefineNonLinear(const SchemeData& data, Fitter::Workspace& ws, int maxIterations,
   Vector7& p);
+
+/// RESTORE (DTITensorFitRestore.cxx) from the NLLS fit `p` (ws.f its model signals):
+/// false when too few volumes are left after the outliers (the voxel fails). `usable`: the
+/// volumes fitted in the end.
+bool RefineRobust(const SchemeData& data, Fitter::Workspace& ws, Vector7& p, int& usable);
 
 /// exp(row . p) for every kept volume into ws.f; false when one overflows or is not finite.
 bool ModelSignals(const SchemeData& data, const Vector7& p, Fitter::Workspace& ws);

@@ -12,22 +12,23 @@ namespace fit
 {
 namespace
 {
-// Sum of squared residuals f - s over the usable volumes (ws.f: the model signals).
+// Sum of squared residuals f - s over the usable volumes (ws.f: the model signals), each
+// times its ws.ok (1 for NLLS; RESTORE's robust weights in (0, 1]).
 double Cost(Fitter::Workspace& ws)
 {
   const auto ok = Values(ws.ok).array();
-  return (ok > 0).select((Values(ws.f).array() - Values(ws.s).array()).square(), 0.0).sum();
+  return (ok > 0).select(ok * (Values(ws.f).array() - Values(ws.s).array()).square(), 0.0).sum();
 }
 
-// J^T J and J^T r of the residuals r_i = f_i - s_i, J_i = f_i row_i: sum f_i^2 row_i row_i^T
-// is one product with the precomputed outer products.
+// J^T J and J^T r of the residuals r_i = f_i - s_i, J_i = f_i row_i, weighted by ws.ok:
+// sum ok_i f_i^2 row_i row_i^T is one product with the precomputed outer products.
 void Normal(const SchemeData& data, Fitter::Workspace& ws, Matrix7& jtj, Vector7& jtr)
 {
   const Eigen::Index n = static_cast<Eigen::Index>(data.kept.size());
   const auto ok = Values(ws.ok).array();
   const auto f = Values(ws.f).array();
   Values(ws.w).array() = ok * f * f;
-  Values(ws.t).array() = (ok > 0).select(f * (f - Values(ws.s).array()), 0.0);
+  Values(ws.t).array() = (ok > 0).select(ok * f * (f - Values(ws.s).array()), 0.0);
   const Eigen::Map<const Eigen::Matrix<double, 28, Eigen::Dynamic>> outer(
     data.outer.data(), 28, n);
   Eigen::Matrix<double, 28, 1> packed;

@@ -125,8 +125,8 @@ def tensors_from6(t6, order):
 
 
 def peers(base, tiny, voxels, shape, repeats):
-    """{name: (tensors n x 3 x 3, voxels per second)} of MRtrix3 and Teem, each run (and its
-    1-voxel run) the best of `repeats` (NLLS once: no speed goal)."""
+    """{name: (tensors n x 3 x 3, voxels per second)} of MRtrix3 and Teem; the runs (and their
+    1-voxel runs) of the goal's methods, OLS and WLS, the best of `repeats`, the others once."""
     out = {}
     # dwi2tensor: -ols sets the initial fit only, -iter the reweightings after it (default 2);
     # its default initial WLS weighs by the measured signals squared (ours: by the OLS fit).
@@ -136,7 +136,7 @@ def peers(base, tiny, voxels, shape, repeats):
         for b in (base, tiny):
             cmd = ["dwi2tensor", "-quiet", "-force", "-nthreads", "2", "-fslgrad", b + ".bvec",
                    b + ".bval"] + extra + [b + ".nii", b + "-mrtrix.nii"]
-            times.append(run(cmd, repeats))
+            times.append(run(cmd, 1 if name == "MRtrix3 IWLS" else repeats))
         t = np.asarray(nib.load(base + "-mrtrix.nii").dataobj, dtype=np.float64)
         t6 = t.transpose(2, 1, 0, 3).reshape(-1, 6)
         out[name] = (tensors_from6(t6, "mrtrix"), voxels / max(times[0] - times[1], 1e-9))
@@ -146,7 +146,7 @@ def peers(base, tiny, voxels, shape, repeats):
             for b in (base, tiny):
                 cmd = ["teem-tend", "estim", "-est", est, "-B", "kvp", "-knownB0", "false",
                        "-t", "-1", "-i", b + ".nhdr", "-o", b + "-teem.nrrd"]
-                times.append(run(cmd, 1 if est == "nls" else repeats))
+                times.append(run(cmd, repeats if est == "lls" else 1))
         except subprocess.CalledProcessError as e:
             # Debian's Teem 1.12 nls stops at the first voxel ("got bad args: sigma 0, ...,
             # B0 nan" with -knownB0 false); said in the table rather than hidden.
@@ -179,7 +179,7 @@ def dipy_fits(bvals, gg, s, repeats):
             # DIPY 1.6's NLLS breaks on more than its 10000-voxel step (its OLS start returns
             # 7 columns into a 12-column buffer), so every method fits 10000 voxels a call.
             best = np.inf
-            for _ in range(1 if method == "NLLS" else repeats):
+            for _ in range(1 if method == "NLLS" else repeats):  # goal: OLS, WLS
                 t = time.perf_counter()
                 q = np.concatenate([np.asarray(model.fit(s[i:i + 10000]).quadratic_form)
                                     for i in range(0, len(s), 10000)])
@@ -188,19 +188,17 @@ def dipy_fits(bvals, gg, s, repeats):
     return out
 
 
-def ours(build, base, voxels, repeats):
+def ours(build, base, voxels):
+    """Our rates: BenchTensorFit --fit reports the fastest of 5 fits in one process."""
     out = {}
     exe = os.path.join(build, "bin", "BenchTensorFit")
     for m, name in enumerate(METHODS):
         rates = []
         for threads in (1, 2):
-            best = 0.0
-            for _ in range(repeats):
-                r = subprocess.run([exe, "--fit", base + ".scheme", base + ".f64", str(voxels),
-                                    str(m), str(threads), base + "-ours.f64"], check=True,
-                                   capture_output=True, text=True)
-                best = max(best, float(r.stdout.split()[-1]))
-            rates.append(best)
+            r = subprocess.run([exe, "--fit", base + ".scheme", base + ".f64", str(voxels), str(m),
+                                str(threads), base + "-ours.f64"], check=True,
+                               capture_output=True, text=True)
+            rates.append(float(r.stdout.split()[-1]))
         o = np.fromfile(base + "-ours.f64").reshape(voxels, 8)
         out["ours " + name] = (tensors_from6(o[:, :6], "nrrd"), rates[1], rates[0],
                                int(np.sum(o[:, 7] == 3)))
@@ -239,7 +237,7 @@ def condition(args, b, ndir, snr, rng):
     bvals, gg, s = signals(d, b, g, snr, rng)
     base = write_files(args.work, name, bvals, gg, s, shape)
     tiny = write_files(args.work, name + "-tiny", bvals, gg, s[:1], (1, 1, 1))
-    results = ours(args.build, base, n, args.repeats)
+    results = ours(args.build, base, n)
     rows = [(k, v[0], v[1], v[2], v[3]) for k, v in results.items()]
     failures = []
     for k, v in peers(base, tiny, n, shape, args.repeats).items():
@@ -337,7 +335,7 @@ def main():
     p.add_argument("--work", default="/tmp/tensor-fit-bench")
     p.add_argument("--only", default="", help="comma list like b1000-30-snr20")
     p.add_argument("--repeats", type=int, default=3,
-                   help="every rate the best of this many runs (NLLS: 1), ours and the peers'")
+                   help="the peers' OLS and WLS runs: the best of this many (ours: of 5 fits)")
     args = p.parse_args()
     if args.plot:
         return plot(*args.plot)
