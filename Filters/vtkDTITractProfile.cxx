@@ -199,6 +199,13 @@ vtkDataArray* vtkDTITractProfile::SelectScalars(
                                       "one value per fiber point";
     scalars = nullptr;
   }
+  if (scalars && scalars->GetNumberOfTuples() < input->GetNumberOfPoints())
+  {
+    error = std::string("the point array '") + (scalars->GetName() ? scalars->GetName() : "") +
+      "' has " + std::to_string(scalars->GetNumberOfTuples()) + " values for " +
+      std::to_string(input->GetNumberOfPoints()) + " points: expected one value per point";
+    scalars = nullptr;
+  }
   if (scalars && scalars->GetNumberOfComponents() != 1)
   {
     error = std::string("'") + (scalars->GetName() ? scalars->GetName() : "") + "' has " +

@@ -31,7 +31,8 @@ double Distance(const Point& a, const Point& b)
 {
   const Point d = a - b;
   const double largest = d.cwiseAbs().maxCoeff();
-  return largest > 1e150 ? largest * (d / largest).norm() : d.norm();
+  const bool squaresOverflowOrVanish = largest > 1e150 || (largest < 1e-150 && largest > 0.0);
+  return squaresOverflowOrVanish ? largest * (d / largest).norm() : d.norm();
 }
 
 bool ResampleFiber(const Fiber& fiber, int nodes, Point* points, double* values)

@@ -52,8 +52,9 @@ using Point = Eigen::Vector3d;
 /// DIPY's orient_by_streamline default: fibers are compared at this many resampled points.
 constexpr int OrientationNodes = 12;
 
-/// |a - b|, the plain norm, or, where its squares would overflow (a difference above 1e150),
-/// the norm of the difference divided by its largest component, times that component.
+/// |a - b|, the plain norm, or, where its squares would overflow or underflow (a difference
+/// above 1e150 or below 1e-150), the norm of the difference divided by its largest component,
+/// times that component.
 double Distance(const Point& a, const Point& b);
 
 /// One input fiber: `count` points, x y z interleaved, and optionally one value per point.

@@ -363,7 +363,8 @@ TEST(TractProfile, NonFiniteValueReachesItsSegmentsOnly)
   EXPECT_EQ(values[6], 7.0); // on the point x = 3, beside the Inf segment
 }
 
-// Fibers 1e200 long resample and orient as the same fibers scaled down (exact powers of two).
+// Fibers 1e200 (and 1e-200) long resample and orient as the same fibers scaled by exact powers
+// of two.
 TEST(TractProfile, HugeFibersResampleAndOrient)
 {
   const double big = std::ldexp(1.0, 665);
@@ -378,4 +379,11 @@ TEST(TractProfile, HugeFibersResampleAndOrient)
     EXPECT_LT((b[k] / big - a[k]).norm(), 1e-14) << k;
   EXPECT_NEAR(Distance(b[0], b[4]) / big, 10.0, 1e-14);
   EXPECT_TRUE(ShouldFlipTowards(h.View(), Point(11.0, 1.0, 0.0) * big));
+  // And 1e-200 long: the squares of its steps underflow, its length does not.
+  OwnedFiber tiny = f;
+  for (double& x : tiny.xyz)
+    x /= big;
+  ASSERT_TRUE(ResampleFiber(tiny.View(), 5, b.data(), nullptr));
+  for (int k = 0; k < 5; ++k)
+    EXPECT_LT((b[k] * big - a[k]).norm(), 1e-14) << k;
 }

@@ -54,6 +54,12 @@ cell = numpy_to_vtk(np.arange(len(good), dtype=float), deep=1)
 cell.SetName("C")
 data.GetCellData().AddArray(cell)
 expect_error("cell array", data, "'C' is not a point array", Scalars=["CELLS", "C"])
+short = pt.polydata_of(good)
+short_array = numpy_to_vtk(np.arange(10, dtype=float), deep=1)
+short_array.SetName("Short")
+short.GetPointData().AddArray(short_array)
+expect_error("fewer values than points", short, "'Short' has 10 values for 36 points",
+             Scalars=["POINTS", "Short"])
 bare = pt.polydata_of(good)
 expect_error("nothing to profile", bare, "neither an 'FA' point array", Scalars=["POINTS", ""])
 

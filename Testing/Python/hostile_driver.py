@@ -200,9 +200,10 @@ def all_cases():
     import hostile_cases_tracking
     import hostile_cases_curl
     import hostile_cases_render
+    import hostile_cases_profile
     table = {}
     for module in (hostile_cases_sources, hostile_cases_nrrd, hostile_cases_tracking,
-                   hostile_cases_curl, hostile_cases_render):
+                   hostile_cases_curl, hostile_cases_render, hostile_cases_profile):
         for case in module.cases():
             if case.name in table:
                 raise AssertionError("two cases named %r" % case.name)
