@@ -226,7 +226,11 @@
           shadow map that stores, per texel, the fiber and segment of the nearest line; a
           fragment is shadowed only when another fiber, or a distant part of its own fiber, is
           stored in front of it, so lines never shadow themselves, not even at the joints
-          between their segments. Off: no shadow pass, texture or shader code.
+          between their segments. The shadow map is the view's: every Illuminated Shadowed Lines
+          representation in the view with shadows on casts into it and reads it, so datasets
+          shadow each other (one map per light; on a data-parallel render, with every rank's
+          lines). Off: no shadow pass, texture or shader code, and these lines cast no shadow
+          on the others.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ShadowMapSize" command="SetShadowMapSize" number_of_elements="1"
@@ -240,7 +244,8 @@
           to the GL's maximum texture size; sizes below 256 (0 and negative ones included, which
           Python and state files can set) become 256, with a warning; a map that does not fit
           in the memory the process can still get (a software GL keeps it in main memory) is
-          halved until it does, with a warning.
+          halved until it does, with a warning. The view's map is as large as the largest size
+          its representations ask for.
         </Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

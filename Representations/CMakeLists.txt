@@ -47,6 +47,7 @@ vtk_module_add_module(DTIFibers::Representations
     vtkDTILineShadowMap
   SOURCES
     vtkDTIIlluminatedLinesMapperShadows.cxx # the mapper's shadow map half
+    vtkDTIIlluminatedLinesMapperParallel.cxx # its data-parallel half
     ${shader_sources}
   PRIVATE_HEADERS
     ${shader_headers})

@@ -41,6 +41,7 @@
 #include <vector>
 
 class vtkDTILineShadowMap;
+class vtkMultiProcessController;
 class vtkOpenGLRenderWindow;
 
 class DTIFIBERSREPRESENTATIONS_EXPORT vtkDTIIlluminatedLinesMapper : public vtkOpenGLPolyDataMapper
@@ -103,6 +104,19 @@ public:
   vtkGetMacro(ShadowLineWidth, double);
   ///@}
 
+  ///@{
+  /// The view: the mapper joins (or leaves) the casters of the view's renderer, whose shadow
+  /// maps it shares (vtkDTILineShadowCasters).
+  void JoinView(vtkRenderer* ren, vtkActor* actor);
+  void LeaveView(vtkRenderer* ren);
+  /// Whether the view renders with several processes together (vtkPVRenderView's
+  /// UseDistributedRenderingForRender): the maps then hold every process's lines.
+  vtkSetMacro(DistributedShadows, bool);
+  /// Whether the representation is shown (its lines cast shadows even on a process that has
+  /// none of them, where the actor is hidden).
+  vtkSetMacro(CasterShown, bool);
+  ///@}
+
   void ReleaseGraphicsResources(vtkWindow* win) override;
 
 protected:
@@ -157,7 +171,18 @@ private:
   bool PrepareCaster(vtkRenderer* ren, vtkActor* actor);
   /// Draws every caster's lines into this mapper's (shared) ShadowMap.
   bool DrawShadowMap(vtkOpenGLRenderWindow* renWin, const std::vector<ShadowCaster>& casters,
-    int size, std::string& why);
+    int size, std::string& why, std::vector<unsigned int>* texels = nullptr);
+  // The data-parallel half (vtkDTIIlluminatedLinesMapperParallel.cxx).
+  bool DistributedMapsInUse() const;
+  /// The map prepared at the renderer's StartEvent, with this mapper's matrix for it.
+  bool UseDistributedMap(vtkActor* actor, vtkRenderer* ren);
+  /// At the renderer's StartEvent of a data-parallel render: every map of the view with every
+  /// process's lines (collective: every rendering process calls it).
+  static void UpdateDistributedMaps(vtkRenderer* ren);
+  void UpdateDistributedMap(vtkRenderer* ren, vtkMultiProcessController* controller,
+    std::vector<ShadowCaster>& casters, const std::vector<bool>& hasLines,
+    const std::array<double, 3>& light, const std::vector<std::array<double, 3>>& lights,
+    const double center[3], double radius, int size);
   /// Gives back the memory of maps whose light no shadowed caster uses any more.
   void DropUnusedMaps(vtkRenderer* ren);
   void ShadowsFailed(const std::string& why);
@@ -196,6 +221,8 @@ private:
   // (vtkDTILineShadowCasters); this mapper's fibers are ids FiberIdOffset + 1 ... in it.
   vtkSmartPointer<vtkDTILineShadowMap> ShadowMap;
   unsigned int FiberIdOffset = 0;
+  bool DistributedShadows = false;
+  bool CasterShown = true;
   bool ShadowsUnavailable = false; // this context cannot: drawn lit without shadows
   int ShadowMapRenderCount = 0;
   int WarnedSize = 0;

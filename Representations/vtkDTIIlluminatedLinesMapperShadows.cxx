@@ -242,6 +242,12 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
     return false;
   }
 
+  if (this->DistributedMapsInUse())
+  {
+    // Prepared with every process's lines at the renderer's StartEvent (...Parallel.cxx).
+    return this->UseDistributedMap(actor, ren);
+  }
+
   // One map per view and light: the lines of every shadowed caster in the view, whatever light
   // lights them, inside the bounding sphere of them all (world coordinates), at the largest
   // size any of them asks for.
@@ -321,7 +327,8 @@ bool vtkDTIIlluminatedLinesMapper::UpdateShadowMap(vtkRenderer* ren, vtkActor* a
 }
 
 bool vtkDTIIlluminatedLinesMapper::DrawShadowMap(vtkOpenGLRenderWindow* renWin,
-  const std::vector<ShadowCaster>& casters, int size, std::string& why)
+  const std::vector<ShadowCaster>& casters, int size, std::string& why,
+  std::vector<unsigned int>* texels)
 {
   if (!this->ShadowMap->Begin(renWin, size, why))
   {
@@ -336,6 +343,6 @@ bool vtkDTIIlluminatedLinesMapper::DrawShadowMap(vtkOpenGLRenderWindow* renWin,
         mapper->VBOs->GetNumberOfTuples("vertexMC"), caster.ModelToLight,
         static_cast<float>(mapper->ShadowLineWidth), mapper->FiberIdOffset, why);
   }
-  this->ShadowMap->End();
+  this->ShadowMap->End(texels);
   return ok;
 }

@@ -2,7 +2,6 @@
 
 #include "vtkDTIIlluminatedLinesMapper.h"
 #include "vtkDTILineAttributes.h"
-#include "vtkDTILineShadowCasters.h"
 
 #include <vtkBoundingBox.h>
 #include <vtkCompositeDataIterator.h>
@@ -180,6 +179,9 @@ int vtkDTIIlluminatedLinesRepresentation::ProcessViewRequest(
     }
     this->Actor->SetVisibility(
       this->GetVisibility() && this->LineAttributes->GetInputDataObject(0, 0) != nullptr);
+    // Several processes rendering together share their lines' shadows.
+    auto* view = vtkPVRenderView::SafeDownCast(inInfo->Get(vtkPVView::VIEW()));
+    this->Mapper->SetDistributedShadows(view && view->GetUseDistributedRenderingForRender());
   }
   return 1;
 }
@@ -194,7 +196,7 @@ bool vtkDTIIlluminatedLinesRepresentation::AddToView(vtkView* view)
   renderView->GetRenderer()->AddActor(this->Actor);
   renderView->RegisterPropForHardwareSelection(this, this->Actor);
   // The view's shadow maps include these lines (and these lines look them up).
-  vtkDTILineShadowCasters::Add(renderView->GetRenderer(), this->Mapper, this->Actor);
+  this->Mapper->JoinView(renderView->GetRenderer(), this->Actor);
   return this->Superclass::AddToView(view);
 }
 
@@ -207,7 +209,7 @@ bool vtkDTIIlluminatedLinesRepresentation::RemoveFromView(vtkView* view)
   }
   renderView->GetRenderer()->RemoveActor(this->Actor);
   renderView->UnRegisterPropForHardwareSelection(this, this->Actor);
-  vtkDTILineShadowCasters::Remove(renderView->GetRenderer(), this->Mapper);
+  this->Mapper->LeaveView(renderView->GetRenderer());
   return this->Superclass::RemoveFromView(view);
 }
 
@@ -215,6 +217,7 @@ void vtkDTIIlluminatedLinesRepresentation::SetVisibility(bool visible)
 {
   this->Superclass::SetVisibility(visible);
   this->Actor->SetVisibility(visible ? 1 : 0);
+  this->Mapper->SetCasterShown(visible);
 }
 
 void vtkDTIIlluminatedLinesRepresentation::UpdateLineAttributeSwitches()

@@ -3,6 +3,9 @@
 #include "vtkDTILineShadowMap.h"
 
 #include <vtkActor.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkNew.h>
 #include <vtkOpenGLRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkTextureObject.h>
@@ -18,7 +21,24 @@ struct RendererCasters
   vtkRenderer* Key; // the address it was registered with (the weak pointer may be null now)
   std::vector<vtkDTILineShadowCasters::Caster> Casters;
   std::vector<vtkDTILineShadowCasters::SharedMap> Maps;
+  vtkDTILineShadowCasters::StartRenderCallback OnStartRender = nullptr;
+  unsigned long ObserverTag = 0;
 };
+
+void StartRender(vtkObject* caller, unsigned long, void* clientData, void*)
+{
+  auto callback = reinterpret_cast<vtkDTILineShadowCasters::StartRenderCallback>(clientData);
+  callback(static_cast<vtkRenderer*>(caller));
+}
+
+void StopObserving(RendererCasters& entry)
+{
+  if (entry.ObserverTag && entry.Renderer)
+  {
+    entry.Renderer->RemoveObserver(entry.ObserverTag);
+  }
+  entry.ObserverTag = 0;
+}
 
 std::vector<RendererCasters>& Registry()
 {
@@ -44,19 +64,29 @@ RendererCasters* EntryOf(vtkRenderer* renderer, bool create)
   {
     return nullptr;
   }
-  registry.push_back({ renderer, renderer, {}, {} });
+  registry.push_back({ renderer, renderer, {}, {}, nullptr, 0 });
   return &registry.back();
 }
 } // namespace
 
-void vtkDTILineShadowCasters::Add(
-  vtkRenderer* renderer, vtkDTIIlluminatedLinesMapper* mapper, vtkActor* actor)
+void vtkDTILineShadowCasters::Add(vtkRenderer* renderer, vtkDTIIlluminatedLinesMapper* mapper,
+  vtkActor* actor, StartRenderCallback onStartRender)
 {
   if (!renderer || !mapper)
   {
     return;
   }
   RendererCasters* entry = EntryOf(renderer, true);
+  if (onStartRender && !entry->ObserverTag)
+  {
+    vtkNew<vtkCallbackCommand> command;
+    command->SetCallback(StartRender);
+    command->SetClientData(reinterpret_cast<void*>(onStartRender));
+    entry->OnStartRender = onStartRender;
+    // After the observers of default priority, such as the one that synchronizes the camera
+    // across the processes.
+    entry->ObserverTag = renderer->AddObserver(vtkCommand::StartEvent, command, -10.0f);
+  }
   for (Caster& caster : entry->Casters)
   {
     if (caster.Mapper == mapper)
@@ -88,6 +118,13 @@ void vtkDTILineShadowCasters::Remove(vtkRenderer* renderer, vtkDTIIlluminatedLin
   }
   // Renderers without casters keep nothing (their maps' memory is given back).
   auto& registry = Registry();
+  for (RendererCasters& entry : registry)
+  {
+    if (entry.Casters.empty())
+    {
+      StopObserving(entry);
+    }
+  }
   registry.erase(std::remove_if(registry.begin(), registry.end(),
                    [](const RendererCasters& e) { return e.Casters.empty(); }),
     registry.end());
@@ -142,7 +179,10 @@ vtkDTILineShadowCasters::SharedMap& vtkDTILineShadowCasters::MapFor(vtkRenderer*
   }
   if (!reused)
   {
-    kept.push_back({ light, vtkSmartPointer<vtkDTILineShadowMap>::New(), {} });
+    SharedMap created;
+    created.Light = light;
+    created.Map = vtkSmartPointer<vtkDTILineShadowMap>::New();
+    kept.push_back(std::move(created));
   }
   entry->Maps = std::move(kept);
   for (SharedMap& map : entry->Maps)
@@ -153,6 +193,24 @@ vtkDTILineShadowCasters::SharedMap& vtkDTILineShadowCasters::MapFor(vtkRenderer*
     }
   }
   return entry->Maps.back(); // not reached: the light's map was kept or added above
+}
+
+vtkDTILineShadowCasters::SharedMap* vtkDTILineShadowCasters::Find(
+  vtkRenderer* renderer, const double towardLight[3])
+{
+  RendererCasters* entry = EntryOf(renderer, false);
+  const std::array<double, 3> light = { towardLight[0], towardLight[1], towardLight[2] };
+  if (entry)
+  {
+    for (SharedMap& map : entry->Maps)
+    {
+      if (map.Light == light)
+      {
+        return &map;
+      }
+    }
+  }
+  return nullptr;
 }
 
 void vtkDTILineShadowCasters::KeepMapsFor(

@@ -43,10 +43,18 @@ public:
     std::array<double, 3> Light; ///< world direction toward the light
     vtkSmartPointer<vtkDTILineShadowMap> Map;
     std::vector<double> Key; ///< the inputs of the last drawing; empty: not drawn yet
+    /// The sphere it covers (world) and its size, for the casters' lookups (data-parallel).
+    double Center[3] = { 0, 0, 0 };
+    double Radius = 1;
   };
 
-  /// Adds (mapper, actor) to the casters of `renderer` (nothing if already there).
-  static void Add(vtkRenderer* renderer, vtkDTIIlluminatedLinesMapper* mapper, vtkActor* actor);
+  /// Called at every StartEvent of a renderer with casters, before any of them renders.
+  using StartRenderCallback = void (*)(vtkRenderer*);
+
+  /// Adds (mapper, actor) to the casters of `renderer` (nothing if already there);
+  /// `onStartRender` (may be null) observes the renderer's StartEvent while it has casters.
+  static void Add(vtkRenderer* renderer, vtkDTIIlluminatedLinesMapper* mapper, vtkActor* actor,
+    StartRenderCallback onStartRender = nullptr);
   /// Removes `mapper` from the casters of `renderer` (nullptr: of every renderer).
   static void Remove(vtkRenderer* renderer, vtkDTIIlluminatedLinesMapper* mapper);
   /// The casters of `renderer` whose actor still exists, in the order they were added.
@@ -59,6 +67,8 @@ public:
    */
   static SharedMap& MapFor(vtkRenderer* renderer, const double towardLight[3],
     const std::vector<std::array<double, 3>>& lightsInUse);
+  /// The map of `renderer` for `towardLight`, or nullptr.
+  static SharedMap* Find(vtkRenderer* renderer, const double towardLight[3]);
   /// Drops the maps of `renderer` whose light no caster uses (their memory is given back).
   static void KeepMapsFor(vtkRenderer* renderer, const std::vector<std::array<double, 3>>& lights);
   /// Releases the textures of every map drawn in `window` (they are redrawn when next used).

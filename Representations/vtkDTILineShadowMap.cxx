@@ -282,14 +282,37 @@ bool vtkDTILineShadowMap::Draw(vtkOpenGLVertexBufferObjectGroup* vbos,
   return true;
 }
 
-void vtkDTILineShadowMap::End()
+void vtkDTILineShadowMap::End(std::vector<unsigned int>* texels)
 {
+  if (texels && this->Drawing)
+  {
+    // Both ids of every texel, row by row from the bottom (GL_RG_INTEGER), before the
+    // attachment goes.
+    texels->resize(2 * static_cast<std::size_t>(this->Size) * static_cast<std::size_t>(this->Size));
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, this->Size, this->Size, GL_RG_INTEGER, GL_UNSIGNED_INT, texels->data());
+  }
   this->Framebuffer->RemoveColorAttachment(0);
   this->Framebuffer->RemoveDepthAttachment();
   this->Framebuffer->UnBind();
   this->Framebuffer->RestorePreviousBindingsAndBuffers();
   this->Saved.reset(); // restores the viewport, depth, colour mask, blend, scissor, cull state
   this->Drawing = false;
+}
+
+void vtkDTILineShadowMap::Upload(const std::vector<unsigned int>& texels)
+{
+  const auto texelCount = static_cast<std::size_t>(this->Size) * static_cast<std::size_t>(this->Size);
+  if (!this->IdTexture || texels.size() != 2 * texelCount)
+  {
+    return;
+  }
+  this->IdTexture->Activate();
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Size, this->Size, GL_RG_INTEGER, GL_UNSIGNED_INT,
+    texels.data());
+  this->IdTexture->Deactivate();
 }
 
 void vtkDTILineShadowMap::ReleaseGraphicsResources(vtkWindow* win)

@@ -21,6 +21,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 class vtkMatrix4x4;
 class vtkOpenGLFramebufferObject;
@@ -82,8 +83,13 @@ public:
   bool Draw(vtkOpenGLVertexBufferObjectGroup* vbos, vtkOpenGLIndexBufferObject* ibo,
     int numberOfVertices, const float modelToLight[16], float lineWidth,
     unsigned int fiberIdOffset, std::string& error);
-  void End();
+  /// `texels` (optional) receives the map's two ids per texel, rows from the bottom.
+  void End(std::vector<unsigned int>* texels = nullptr);
   ///@}
+
+  /// Replaces the map's ids (2 per texel, as End() reads them), e.g. after compositing the maps
+  /// of several processes.
+  void Upload(const std::vector<unsigned int>& texels);
 
   vtkTextureObject* GetIdTexture() { return this->IdTexture; }
   vtkTextureObject* GetDepthTexture() { return this->DepthTexture; }
