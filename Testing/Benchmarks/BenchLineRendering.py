@@ -9,8 +9,12 @@ For each dataset (a dense bundle of helices with the given number of line segmen
 the camera (Azimuth steps of 360/frames degrees) and times each rendered frame for: flat
 shading, line lighting, lighting + shadows with the light following the camera (the shadow map
 is redrawn every frame), and lighting + shadows with a light fixed in the world (the map is
-drawn once and then reused). The median over frames and repetitions is reported, with how many
-shadow maps each orbit drew. The same script runs unchanged on a GPU machine.
+drawn once and then reused), beside ParaView's own Surface representation of the same lines in
+the same view and run (the first column: what a user gets without this representation). The
+median over frames and repetitions is reported, with how many shadow maps each orbit drew, and
+the median CPU time per frame of the whole process (all of llvmpipe's threads): on a shared
+machine the wall time grows with the other jobs' load, the CPU time much less. The same script
+runs unchanged on a GPU machine (where the CPU time is not the cost).
 """
 import argparse
 import builtins
@@ -59,8 +63,9 @@ out = self.GetPolyDataOutput(); out.SetPoints(pts); out.SetLines(cells)
 """
 
 
-def orbit(view, display, frames):
-    """Frame times (s) of one orbit, and how many shadow maps it drew."""
+def orbit(view, display, frames, cpu=None):
+    """Frame times (s) of one orbit, and how many shadow maps it drew; the CPU time of each
+    frame is appended to `cpu`."""
     camera = view.GetActiveCamera()
     simple.Render(view)  # warm up: buffers, shaders, first map
     simple.Render(view)
@@ -69,9 +74,11 @@ def orbit(view, display, frames):
     times = []
     for _ in range(frames):
         camera.Azimuth(360.0 / frames)
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         simple.Render(view)
         times.append(time.perf_counter() - start)
+        if cpu is not None:
+            cpu.append(time.process_time() - start_cpu)
     display.UpdatePropertyInformation()
     return times, display.GetProperty("ShadowMapRenderCount").GetData() - maps_before
 
@@ -105,25 +112,28 @@ for segments in (int(s) for s in args.segments.split(",")):
     display.ShadowMapSize = args.map
     simple.ResetCamera(view)
     view.GetActiveCamera().Elevation(25)
-    for name, settings in MODES:
-        if MODE_KEYS[name] not in args.modes.split(","):
-            continue
-        display.SetRepresentationType(settings.get("Representation",
-                                                   "Illuminated Shadowed Lines"))
-        for key, value in settings.items():
-            if key != "Representation":
-                setattr(display, key, value)
-        samples, maps = [], 0
-        for _ in range(args.repeat):
-            times, drawn = orbit(view, display, args.frames)
-            samples += times
-            maps += drawn
-        median = statistics.median(samples)
+    # The modes take turns (one orbit each, then the next round), so that a change of the
+    # machine's load during the run falls on every mode alike.
+    modes = [(name, settings) for name, settings in MODES if MODE_KEYS[name] in args.modes.split(",")]
+    samples = {name: ([], [], [0]) for name, _ in modes}
+    for _ in range(args.repeat):
+        for name, settings in modes:
+            display.SetRepresentationType(settings.get("Representation",
+                                                       "Illuminated Shadowed Lines"))
+            for key, value in settings.items():
+                if key != "Representation":
+                    setattr(display, key, value)
+            times, drawn = orbit(view, display, args.frames, samples[name][1])
+            samples[name][0].extend(times)
+            samples[name][2][0] += drawn
+    for name, settings in modes:
+        times, cpu, maps = samples[name]
+        median = statistics.median(times)
         rows.append((fibers * 100, name, args.map if settings.get("EnableShadows") else 0,
-                     median, maps / args.repeat))
-        print("%8d segments  %-38s map %5s  %8.1f ms  %7.2f fps  maps/orbit %.0f" % (
-            fibers * 100, name, rows[-1][2] or "-", 1e3 * median, 1 / median, maps / args.repeat),
-            flush=True)
+                     median, maps[0] / args.repeat, statistics.median(cpu)))
+        print("%8d segments  %-38s map %5s  %8.1f ms  %7.2f fps  cpu %8.1f ms  maps/orbit %.0f" % (
+            fibers * 100, name, rows[-1][2] or "-", 1e3 * median, 1 / median, 1e3 * rows[-1][5],
+            maps[0] / args.repeat), flush=True)
     last = (display, bench_source)
     if segments != int(args.segments.split(",")[-1]):
         simple.Hide(bench_source, view)
@@ -144,11 +154,16 @@ for size in (int(s) for s in args.map_sweep.split(",") if s and s != "none"):
 
 if args.markdown:
     with open(args.markdown, "w") as f:
-        f.write("| segments | mode | shadow map | median frame (ms) | fps | shadow maps drawn per orbit of %d frames |\n" % args.frames)
-        f.write("|---:|---|---:|---:|---:|---:|\n")
-        for segments, name, size, median, maps in rows:
-            f.write("| %d | %s | %s | %.1f | %.2f | %.0f |\n" % (
-                segments, name, ("%d^2" % size) if size else "-", 1e3 * median, 1 / median, maps))
+        f.write("| segments | mode | shadow map | median frame (ms) | fps | / Surface | CPU per frame (ms) | CPU / Surface | shadow maps drawn per orbit of %d frames |\n" % args.frames)
+        f.write("|---:|---|---:|---:|---:|---:|---:|---:|---:|\n")
+        surface = {r[0]: r for r in rows if r[1] == "ParaView Surface"}
+        for segments, name, size, median, maps, cpu in rows:
+            base = surface.get(segments)
+            ratio = ("%.2f" % (median / base[3])) if base else "-"
+            cpu_ratio = ("%.2f" % (cpu / base[5])) if base else "-"
+            f.write("| %d | %s | %s | %.1f | %.2f | %s | %.1f | %s | %.0f |\n" % (
+                segments, name, ("%d^2" % size) if size else "-", 1e3 * median, 1 / median, ratio,
+                1e3 * cpu, cpu_ratio, maps))
         f.write("\n| shadow map (camera-following light, %d segments) | median frame (ms) |\n"
                 % rows[-1][0])
         f.write("|---:|---:|\n")
