@@ -9,6 +9,7 @@
 #include "vtkDTIFiberOutput.h"
 #include "vtkDTIFiberSeeds.h"
 #include "vtkDTIMemoryBudget.h"
+#include "vtkDTIParallel.h"
 #include "vtkDTITensorArrays.h"
 
 #include <vtkDataSet.h>
@@ -508,50 +509,55 @@ bool vtkDTIFiberTracking::Track(const dti::TensorGrid& grid, const dti::Tracking
   }
   const dti::Tracker<dti::TensorGrid> tracker(grid, p);
   vtkSMPThreadLocal<dti::FiberBuffer> buffers;
-  std::vector<dtivtk::FiberRecord> records(static_cast<std::size_t>(std::min(blockSize, seedCount)));
-  std::atomic<bool> outOfMemory(false);
+  // Blocks of at most blockSize seeds; each seed's record at s - blockBegin.
+  dtivtk::Blocks blocks;
+  blocks.count = std::max<vtkIdType>(1, (seedCount + blockSize - 1) / blockSize);
+  const std::size_t most = static_cast<std::size_t>((seedCount + blocks.count - 1) / blocks.count);
+  std::vector<dtivtk::FiberRecord> records(most);
+  vtkIdType blockBegin = 0;
   std::string why;
-  for (vtkIdType first = 0; first < seedCount; first += blockSize)
-  {
-    if (this->CheckAbort())
-      return false; // aborted: empty output
-    const vtkIdType last = std::min(seedCount, first + blockSize);
-    records.resize(static_cast<std::size_t>(last - first));
-    vtkSMPTools::For(first, last, [&](vtkIdType begin, vtkIdType end) {
-      try // an exception must not leave a worker thread: it would terminate ParaView
-      {
-        dti::FiberBuffer& buffer = buffers.Local();
-        for (vtkIdType s = begin; s < end && !outOfMemory; ++s)
-        {
-          dtivtk::FiberRecord& r = records[static_cast<std::size_t>(s - first)];
-          r.result = tracker.Track(seeds.At(s), buffer);
-          r.buffer = &buffer;
-        }
-      }
-      catch (const std::bad_alloc&)
-      {
-        outOfMemory = true;
-      }
-    });
-    if (outOfMemory)
-      why = "out of memory in the tracking threads after " + std::to_string(first) + " of " +
-        std::to_string(seedCount) + " seeds";
-    if (outOfMemory || !fibers.AppendBlock(first, records, why))
+  const auto track = [&](vtkIdType begin, vtkIdType end) {
+    dti::FiberBuffer& buffer = buffers.Local();
+    for (vtkIdType s = begin; s < end; ++s)
     {
-      vtkErrorMacro("Cannot track fibers (" << seedCount << " seeds): " << why
-                                             << ". The output is left empty.");
-      return false;
+      dtivtk::FiberRecord& r = records[static_cast<std::size_t>(s - blockBegin)];
+      r.result = tracker.Track(seeds.At(s), buffer);
+      r.buffer = &buffer;
     }
-    if (first == 0 && last < seedCount)
+  };
+  // After each block: its fibers into the output, in seed order; the threads' buffers cleared.
+  const auto gather = [&](vtkIdType begin, vtkIdType end) {
+    records.resize(static_cast<std::size_t>(end - begin));
+    if (!fibers.AppendBlock(begin, records, why))
+      return false;
+    records.resize(most);
+    if (begin == 0 && end < seedCount)
     {
       // The whole output estimated from the first block, 10% over; within the budget.
-      const double estimate = 1.1 * fibers.PointCount() * (static_cast<double>(seedCount) / last);
+      const double estimate = 1.1 * fibers.PointCount() * (static_cast<double>(seedCount) / end);
       if (estimate * 24.0 < 0.5 * budget)
         fibers.ReserveFor(static_cast<vtkIdType>(estimate)); // a hint: failure costs nothing
     }
     for (dti::FiberBuffer& buffer : buffers)
       buffer.Clear();
-    this->UpdateProgress(static_cast<double>(last) / seedCount);
+    blockBegin = end;
+    return true;
+  };
+  try
+  {
+    if (!dtivtk::ForBlocks(this, seedCount, blocks, track, gather))
+    {
+      if (!why.empty())
+        vtkErrorMacro("Cannot track fibers (" << seedCount << " seeds): " << why
+                                               << ". The output is left empty.");
+      return false; // aborted (empty output) or the output did not fit
+    }
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorMacro("Cannot track fibers (" << seedCount << " seeds): out of memory in the "
+                  "tracking threads after " << blockBegin << " seeds. The output is left empty.");
+    return false;
   }
   return true;
 }

@@ -6,6 +6,7 @@
 
 #include "DTINrrdGeometry.h"
 #include "vtkDTIArrayMemory.h"
+#include "vtkDTIParallel.h"
 
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkAlgorithm.h>
@@ -23,6 +24,7 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace dtivtk
@@ -101,41 +103,16 @@ bool IsFiniteSample(T v)
   return std::isfinite(static_cast<double>(v));
 }
 
-// Runs work(begin, end) over [0, n) in blocks, each in parallel, with progress and abort
-// between blocks. Every voxel is a pure function of the file, so threads do not matter.
-// An allocation that fails in a worker thread is caught there (an exception leaving a
-// vtkSMPTools worker terminates the process) and thrown again here, in the calling thread, as
+// The readers' conversion loop (vtkDTIParallel.h's ForBlocks): blocks of about 200000 voxels,
+// at most 20, progress from 0.2 (the file read) to 1. Every voxel is a pure function of the
+// file, so threads do not matter; an allocation that fails in a worker thread comes back as
 // std::bad_alloc, for RequestData to report.
 template <typename Work>
 bool ForBlocks(vtkAlgorithm* algorithm, std::size_t n, Work&& work)
 {
-  const vtkIdType total = static_cast<vtkIdType>(n);
-  const vtkIdType blocks = std::max<vtkIdType>(1, std::min<vtkIdType>(20, total / 200000));
-  std::atomic<bool> outOfMemory(false);
-  auto guarded = [&](vtkIdType begin, vtkIdType end) {
-    try
-    {
-      work(begin, end);
-    }
-    catch (const std::bad_alloc&)
-    {
-      outOfMemory = true;
-    }
-  };
-  for (vtkIdType b = 0; b < blocks; ++b)
-  {
-    if (algorithm->CheckAbort())
-    {
-      return false;
-    }
-    vtkSMPTools::For(b * total / blocks, (b + 1) * total / blocks, guarded);
-    if (outOfMemory)
-    {
-      throw std::bad_alloc();
-    }
-    algorithm->UpdateProgress(0.2 + 0.8 * static_cast<double>(b + 1) / blocks);
-  }
-  return true;
+  Blocks blocks = Blocks::Of(static_cast<vtkIdType>(n), 200000);
+  blocks.progressFrom = 0.2;
+  return dtivtk::ForBlocks(algorithm, static_cast<vtkIdType>(n), blocks, std::forward<Work>(work));
 }
 
 using dtivtk::AllocateTuples; // vtkDTIArrayMemory.h: throws std::bad_alloc instead of aborting

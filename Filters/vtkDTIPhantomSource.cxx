@@ -3,6 +3,7 @@
 #include "DTIPhantom.h"
 #include "vtkDTIArrayMemory.h"
 #include "vtkDTIMemoryBudget.h"
+#include "vtkDTIParallel.h"
 
 #include <vtkDoubleArray.h>
 #include <vtkImageData.h>
@@ -208,25 +209,22 @@ int vtkDTIPhantomSource::RequestData(
   }
   double* out = tensors->GetPointer(0);
 
-  // Slabs of z slices, each filled in parallel: progress and abort between slabs. The result
+  // Rows of voxels in blocks (about 20 slabs of z slices), each filled in parallel. The result
   // does not depend on the split (every voxel is a pure function of its index).
-  const vtkIdType slabs = std::min<vtkIdType>(nz, 20);
-  for (vtkIdType slab = 0; slab < slabs && !this->CheckAbort(); ++slab)
-  {
-    const vtkIdType k0 = slab * nz / slabs, k1 = (slab + 1) * nz / slabs;
-    vtkSMPTools::For(k0 * ny, k1 * ny, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType row = begin; row < end; ++row)
+  const vtkIdType rows = static_cast<vtkIdType>(ny) * nz;
+  dtivtk::Blocks slabs;
+  slabs.count = std::min<vtkIdType>(nz, 20);
+  dtivtk::ForBlocks(this, rows, slabs, [&](vtkIdType begin, vtkIdType end) {
+    for (vtkIdType row = begin; row < end; ++row)
+    {
+      const int j = static_cast<int>(row % ny), k = static_cast<int>(row / ny);
+      for (int i = 0; i < nx; ++i)
       {
-        const int j = static_cast<int>(row % ny), k = static_cast<int>(row / ny);
-        for (int i = 0; i < nx; ++i)
-        {
-          const dti::Tensor d = dti::phantom::VoxelTensor(p, i, j, k);
-          dti::WriteTensor(d, dti::ComponentOrder::Vtk9, out + 9 * (row * nx + i));
-        }
+        const dti::Tensor d = dti::phantom::VoxelTensor(p, i, j, k);
+        dti::WriteTensor(d, dti::ComponentOrder::Vtk9, out + 9 * (row * nx + i));
       }
-    });
-    this->UpdateProgress(static_cast<double>(slab + 1) / slabs);
-  }
+    }
+  });
   output->GetPointData()->SetTensors(tensors);
   return 1;
 }

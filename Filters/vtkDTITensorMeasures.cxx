@@ -2,6 +2,7 @@
 
 #include "DTIEigenSystem.h"
 #include "DTIMeasures.h"
+#include "vtkDTIParallel.h"
 #include "vtkDTITensorArrays.h"
 
 #include <vtkCellData.h>
@@ -245,14 +246,8 @@ int vtkDTITensorMeasures::RequestData(
   const MeasureWork work{ tensors, dtivtk::TensorOrder(tensors), dti::DefaultEigenSolver(), out,
     counts };
 
-  // Blocks run one after the other, each in parallel: progress and abort between blocks.
   // Every tuple is a pure function of its input, so the output is independent of threads.
-  const vtkIdType blocks = std::max<vtkIdType>(1, std::min<vtkIdType>(20, n / 100000));
-  for (vtkIdType b = 0; b < blocks && !this->CheckAbort(); ++b)
-  {
-    vtkSMPTools::For(b * n / blocks, (b + 1) * n / blocks, work);
-    this->UpdateProgress(static_cast<double>(b + 1) / blocks);
-  }
+  dtivtk::ForBlocks(this, n, dtivtk::Blocks::Of(n, 100000), work);
 
   Counts total = { 0, 0, 0 };
   for (const Counts& c : counts)
