@@ -17,6 +17,7 @@ foreach (script IN LISTS gui_tests)
   # One paraview client at a time: they share the X server and the settings folder.
   # A warning or error that the GUI would show in its Output Messages window fails the test:
   # the playback and the image alone did not notice OpenGL errors on every frame.
+  # A <pqcompareview> in the script that fails only logs "Failed Image Test" and plays on.
   set_tests_properties("GUI.${name}" PROPERTIES TIMEOUT 600 RESOURCE_LOCK gui
-    FAIL_REGULAR_EXPRESSION "WARN\\||ERR\\|")
+    FAIL_REGULAR_EXPRESSION "WARN\\||ERR\\||Failed Image Test")
 endforeach ()
