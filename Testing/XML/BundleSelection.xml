@@ -3,11 +3,13 @@
      every voxel seeds, Illuminated Shadowed Lines) -> DTI Fiber Selection with Include Region =
      Box, typed into the panel's box fields (Position -4 -26 -8, Length 8 8 16: the oblique
      bundle low in the middle, 173 fibers), then dragged in the 3D view with the middle mouse
-     button (vtkBoxWidget2 translates the box with it) 30 mm up onto the top of the arch (the
-     arch and both projection bundles, 1368 fibers), Apply. Why a vertical middle-button drag
-     from the view's centre line: the box is centred on the camera's focal x and a vertical
-     drag moves it by the same millimetres whatever the view's width, so the drag lands in the
-     300x300 test view and in the wide window of scripts/gui_screenshots.py alike. The tracked
+     button (vtkBoxWidget2 translates the box with it) 29.6 mm up onto the top of the arch (the
+     arch and both projection bundles, 1391 fibers), Apply. Why a vertical middle-button drag
+     from the view's centre line: the box is centred on the camera's focal x, and a vertical
+     drag in normalized coordinates moves it by the same millimetres whatever the view's width
+     (up to the depth of the picked point: 31.2 mm in the wide window of
+     scripts/gui_screenshots.py), so the drag lands in the test view and in the user guide's
+     picture alike. The tracked
      fibers are shown again as translucent Surface context; the view is split with the frame's
      split button and DTI Tract Profile (Scalars FA) is applied with the 3D view active:
      ParaView puts the profile's table into a Line Chart View in the empty half (the proxy's
