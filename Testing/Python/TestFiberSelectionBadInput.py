@@ -5,6 +5,7 @@ documented result."""
 import numpy as np
 
 import dtitest
+from paraview import servermanager
 import selectiontest as st
 from vtkmodules.util.numpy_support import numpy_to_vtk
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPolyData
@@ -134,6 +135,11 @@ def test_bad_regions():
     selection.IncludeRegion.Center = [float("nan"), 0, 0]
     out, log = run(selection)
     dtitest.check("not finite" in log, "a NaN sphere centre: an error")
+    # pvpython can set any implicit function, not only those the panel offers.
+    selection.IncludeRegion = servermanager.implicit_functions.PerlinNoise()
+    out, log = run(selection)
+    dtitest.check("vtkPerlinNoise is not supported" in log and out.GetNumberOfCells() == 0,
+                  "an implicit function that is not a Box, Sphere, Plane or Cylinder: an error")
     simple.Delete(selection)
 
 
