@@ -323,10 +323,10 @@ bool vtkDTITensorEstimation::PrepareFit(
     vtkErrorMacro("Cannot estimate tensors: " << error << ".");
     return false;
   }
-  if (this->FitMethod < OLS || this->FitMethod > NLLS || this->Iterations < 1)
+  if (this->FitMethod < OLS || this->FitMethod > RESTORE || this->Iterations < 1)
   {
     vtkErrorMacro("FitMethod is " << this->FitMethod << " and Iterations " << this->Iterations
-                                  << ": expected 0 (OLS) to 3 (NLLS) and at least 1.");
+                                  << ": expected 0 (OLS) to 4 (RESTORE) and at least 1.");
     return false;
   }
   fit::Options options;
@@ -334,6 +334,7 @@ bool vtkDTITensorEstimation::PrepareFit(
   options.iterations = this->Iterations;
   options.b0Threshold = this->B0Threshold;
   options.maximumB = this->MaximumB;
+  options.noiseSigma = this->NoiseSigma;
   if (!fitter.Prepare(scheme, options, error))
   {
     vtkErrorMacro("Cannot estimate tensors from '" << dwi->GetName() << "': " << error << ".");
@@ -494,6 +495,7 @@ void vtkDTITensorEstimation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaskArray: " << (this->MaskArray ? this->MaskArray : "(none)") << "\n";
   os << indent << "FitMethod: " << this->FitMethod << "\n";
   os << indent << "Iterations: " << this->Iterations << "\n";
+  os << indent << "NoiseSigma: " << this->NoiseSigma << "\n";
   os << indent << "B0Threshold: " << this->B0Threshold << "\n";
   os << indent << "MaximumB: " << this->MaximumB << "\n";
   os << indent << "S0MaskThreshold: " << this->S0MaskThreshold << "\n";

@@ -50,13 +50,14 @@ public:
     OLS = 0,
     WLS = 1,
     ITERATED_WLS = 2,
-    NLLS = 3
+    NLLS = 3,
+    RESTORE = 4
   };
 
   ///@{
   /// The fit: 0 OLS (log-linear least squares), 1 WLS (weights from an OLS fit), 2 iterated
-  /// WLS (MRtrix3 dwi2tensor's default), 3 NLLS (Levenberg-Marquardt on the signal).
-  /// Default 2.
+  /// WLS (MRtrix3 dwi2tensor's default), 3 NLLS (Levenberg-Marquardt on the signal), 4 RESTORE
+  /// (NLLS with outlier rejection, Chang et al. 2005; needs NoiseSigma). Default 2.
   vtkSetMacro(FitMethod, int);
   vtkGetMacro(FitMethod, int);
   ///@}
@@ -65,6 +66,13 @@ public:
   /// Iterated WLS: reweightings (MRtrix3's -iter, default 2). At least 1.
   vtkSetMacro(Iterations, int);
   vtkGetMacro(Iterations, int);
+  ///@}
+
+  ///@{
+  /// RESTORE: the noise's standard deviation in the signals' units (> 0); residuals beyond 3 of
+  /// it are outliers. Default 0 (an error for RESTORE).
+  vtkSetMacro(NoiseSigma, double);
+  vtkGetMacro(NoiseSigma, double);
   ///@}
 
   ///@{
@@ -141,6 +149,7 @@ private:
   char* MaskArray = nullptr;
   int FitMethod = ITERATED_WLS;
   int Iterations = 2;
+  double NoiseSigma = 0.0;
   double B0Threshold = 10.0;
   double MaximumB = 0.0;
   double S0MaskThreshold = 0.0;

@@ -53,12 +53,15 @@
           <Entry value="1" text="WLS" />
           <Entry value="2" text="Iterated WLS" />
           <Entry value="3" text="NLLS" />
+          <Entry value="4" text="RESTORE" />
         </EnumerationDomain>
         <Documentation>
           OLS: linear least squares on the log signal. WLS: weighted by the squared signal of
           a first OLS fit. Iterated WLS: weights from the previous fit, Iterations times
           (MRtrix3 dwi2tensor's default). NLLS: Levenberg-Marquardt on the signal itself,
-          started from the WLS fit.
+          started from the WLS fit. RESTORE: NLLS with outlier rejection (Chang et al. 2005):
+          volumes whose residual exceeds 3 Noise Sigma after a robust (Geman-McClure) fit are
+          left out and the rest fitted again; needs Noise Sigma.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Iterations" command="SetIterations" number_of_elements="1"
@@ -69,6 +72,16 @@
           (MRtrix3's -iter, default 2).
         </Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="NoiseSigma" label="Noise Sigma" command="SetNoiseSigma"
+        number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          RESTORE only: the standard deviation of the noise, in the signals' units (e.g. the
+          standard deviation of a background region times 1.5267 for magnitude images, as
+          Chang et al. advise). Residuals beyond 3 of it are outliers. 0 (the default) is an
+          error for RESTORE.
+        </Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="B0Threshold" label="B0 Threshold" command="SetB0Threshold"
         number_of_elements="1" default_values="10">
         <DoubleRangeDomain name="range" min="0" />
@@ -126,6 +139,7 @@
       <PropertyGroup label="Fit">
         <Property name="FitMethod" />
         <Property name="Iterations" />
+        <Property name="NoiseSigma" />
         <Property name="B0Threshold" />
         <Property name="MaximumB" />
       </PropertyGroup>

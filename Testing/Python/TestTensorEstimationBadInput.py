@@ -103,7 +103,7 @@ check("Expected a vtkImageData input" in log.text, "a polydata input: a clear er
 out, text = run(producer(clean, bvals, g), MaskArray="NoSuchArray")
 failed(out, text, "'NoSuchArray' is not a point array", "a missing mask array")
 out, text = run(producer(clean, bvals, g), FitMethod=7)
-failed(out, text, "expected 0 (OLS) to 3 (NLLS)", "FitMethod 7")
+failed(out, text, "expected 0 (OLS) to 4 (RESTORE)", "FitMethod 7")
 
 # Clean signals: every method gives D back (world axes: the directions' own).
 for method in ["OLS", "WLS", "Iterated WLS", "NLLS"]:
