@@ -26,7 +26,8 @@ double PowerOfTwoScale(double largest)
 {
   int exponent = 0;
   std::frexp(largest, &exponent);
-  return std::ldexp(1.0, exponent - 1);
+  // At least the smallest normal double, so that 1 / scale is finite and exact.
+  return std::ldexp(1.0, std::max(exponent - 1, std::numeric_limits<double>::min_exponent - 1));
 }
 
 // The mean as numpy computes it (sum, then divide), or, where that sum overflows, the sum of
@@ -53,10 +54,12 @@ Point MeanOf(const std::vector<Point>& points)
 Eigen::Matrix3d ScaledUpperCovariance(
   const std::vector<Point>& points, const Point& mean, double scale)
 {
+  const double inverse = 1.0 / scale; // exact: a power of two
+  const Point scaledMean = mean * inverse;
   Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
   for (const Point& p : points)
   {
-    const Point d = p / scale - mean / scale;
+    const Point d = p * inverse - scaledMean;
     c += d * d.transpose();
   }
   c /= static_cast<double>(points.size());
@@ -136,9 +139,10 @@ void GaussianWeights(NodeSamples& samples)
   for (int r = 0; r < k; ++r)
     for (int c = 0; c < k; ++c)
       inverse(varying[r], varying[c]) = subInverse(r, c);
+  const Point scaledMean = mean / scale;
   for (std::size_t f = 0; f < n; ++f)
   {
-    const Point d = points[f] / scale - mean / scale;
+    const Point d = points[f] * (1.0 / scale) - scaledMean;
     // Never negative in exact arithmetic for a covariance's U^-1; clamped against rounding.
     weights[f] = std::sqrt(std::max(0.0, d.dot(inverse * d)));
   }
@@ -205,10 +209,11 @@ NodeStatistics Summarize(NodeSamples& samples)
   for (double v : sorted)
     largest = std::max(largest, std::abs(v));
   const double scale = PowerOfTwoScale(largest);
+  const double inverse = 1.0 / scale, scaledMean = s.mean / scale;
   double squares = 0.0;
   for (std::size_t f = 0; f < values.size(); ++f)
   {
-    const double d = values[f] / scale - s.mean / scale;
+    const double d = values[f] * inverse - scaledMean;
     if (std::isfinite(values[f]))
       squares += (unweighted ? share : weights[f]) * d * d;
   }
