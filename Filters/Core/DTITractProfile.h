@@ -5,7 +5,7 @@
 //    s_0 = 0..s_{n-1} = L becomes `nodes` points at s = k L / (nodes - 1), each interpolated
 //    linearly on the segment that contains s; the first and last points are the fiber's own.
 //    A per-point value is interpolated at the same s with the same weights (linear between the
-//    fiber's points). Fibers of fewer than 2 points, of zero length or with a non-finite
+//    fiber's points; a node on a point takes that point's value alone). Fibers of fewer than 2 points, of zero length or with a non-finite
 //    coordinate cannot be resampled (ResampleFiber returns false).
 // 2. Orientation (DIPY's orient_by_streamline, n_points = 12): the fiber and the standard (the
 //    bundle's first fiber) both resampled to 12 points; the fiber is flipped when the summed
@@ -24,15 +24,17 @@
 //    1 / 0 gives NaN) share the whole weight equally, the others get 0.
 // 4. Statistics per node over the fibers whose value there is finite (NaN values are left
 //    out, and the weights renormalized over the rest, as numpy.average of the finite entries):
-//    Mean = sum w v / sum w (afq_profile), StandardDeviation = sqrt(sum w (v - Mean)^2 / sum w)
+//    Mean = sum w v / sum w (afq_profile; the plain mean if only fibers of weight 0 have a
+//    value there), StandardDeviation = sqrt(sum w (v - Mean)^2 / sum w)
 //    (weighted, about the weighted mean), Median, Percentile5, Percentile95 unweighted with
 //    numpy.percentile's linear interpolation, FiberCount. A node where no fiber has a finite
 //    value gets 0 for every statistic and FiberCount 0 (never NaN). The core fiber is the plain
 //    mean of the oriented resampled fibers; Position is the arc length along it from node 0, in
 //    the fibers' units (mm).
-// Huge inputs: sums of squares (covariance, StandardDeviation) run on numbers divided by a
-// power of two, so coordinates and values up to ~1e300 give finite results with the same bits
-// as the plain formulas wherever those do not overflow.
+// Huge and tiny inputs: lengths and distances go through Distance(), sums of squares
+// (covariance, StandardDeviation) run on numbers divided by a power of two, so coordinates and
+// values from ~1e-300 to ~1e300 give finite results with the same bits as the plain formulas
+// wherever those do not overflow or underflow.
 //
 // Everything is a pure function of its inputs and runs fiber by fiber or node by node, so a
 // caller can run fibers and nodes on threads and get the same bits whatever their number.
