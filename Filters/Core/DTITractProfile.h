@@ -5,8 +5,9 @@
 //    s_0 = 0..s_{n-1} = L becomes `nodes` points at s = k L / (nodes - 1), each interpolated
 //    linearly on the segment that contains s; the first and last points are the fiber's own.
 //    A per-point value is interpolated at the same s with the same weights (linear between the
-//    fiber's points; a node on a point takes that point's value alone). Fibers of fewer than 2 points, of zero length or with a non-finite
-//    coordinate cannot be resampled (ResampleFiber returns false).
+//    fiber's points; a node on a point takes that point's value alone). Fibers of fewer than
+//    2 points, of zero length or with a non-finite coordinate cannot be resampled
+//    (ResampleFiber returns false).
 // 2. Orientation (DIPY's orient_by_streamline, n_points = 12): the fiber and the standard (the
 //    bundle's first fiber) both resampled to 12 points; the fiber is flipped when the summed
 //    distance of corresponding points, sum_i |F_i - S_i|, is larger than flipped,
