@@ -306,23 +306,15 @@ bool vtkDTIFiberTracking::BuildGrid(
 {
   const vtkIdType voxels = image->GetNumberOfPoints();
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* tensors = this->GetInputArrayToProcess(0, inputVector, association);
-  const char* selected = this->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME());
-  if (!tensors && (!selected || !*selected))
-  {
-    tensors = image->GetPointData()->GetTensors();
-    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  }
-  else if (!tensors && image->GetPointData()->GetTensors())
-  {
-    // ParaView's panel may default Tensors to the Seed Source's active tensors when the seed
-    // source has some: the volume's own active tensors are what was meant.
-    tensors = image->GetPointData()->GetTensors();
-    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-    vtkWarningMacro("The tensor volume has no point array '"
-      << selected << "' (Tensors): tracking its active tensors '"
-      << (tensors->GetName() ? tensors->GetName() : "") << "' instead.");
-  }
+  vtkDataArray* selected = this->GetInputArrayToProcess(0, inputVector, association);
+  // ParaView's panel may default Tensors to the Seed Source's active tensors when the seed
+  // source has some: the volume's own active tensors are what was meant.
+  const dtivtk::TensorChoice choice = dtivtk::ChooseTensors(selected, association,
+    this->GetInputArrayInformation(0), image, false, dtivtk::MissingTensors::UseActivePointTensors);
+  if (!choice.warning.empty())
+    vtkWarningMacro(<< choice.warning);
+  vtkDataArray* tensors = choice.array;
+  association = choice.association;
   std::string why;
   if (!dtivtk::CheckTensorArray(tensors, why))
   {

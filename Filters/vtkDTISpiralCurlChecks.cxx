@@ -175,18 +175,16 @@ vtkDataArray* vtkDTISpiralCurl::CheckedInput(vtkPolyData* input, bool& noFibers)
     return nullptr;
   }
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* tensors = this->GetInputArrayToProcess(0, input, association);
-  vtkInformation* selection = this->GetInputArrayInformation(0);
-  const char* selectedName = selection->Get(vtkDataObject::FIELD_NAME());
-  // The panel's first entry, "(active tensors)" (Plugin/DTISpiralCurl.xml), chosen when the
+  vtkDataArray* selected = this->GetInputArrayToProcess(0, input, association);
+  // The panel's first entry, "(active tensors)" (Plugin/DTISpiralCurl.xml), is chosen when the
   // input has no tensors yet: DTI Fiber Tracking makes them once this filter asks for them.
-  if (selectedName && std::string(selectedName) == "(active tensors)")
-    selectedName = nullptr;
-  if (!tensors && (!selectedName || !*selectedName))
-  {
-    tensors = input->GetPointData()->GetTensors(); // none chosen: the active tensors
-    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  }
+  const dtivtk::TensorChoice choice = dtivtk::ChooseTensors(selected, association,
+    this->GetInputArrayInformation(0), input, false, dtivtk::MissingTensors::Fail);
+  if (!choice.warning.empty())
+    vtkWarningMacro(<< choice.warning);
+  vtkDataArray* tensors = choice.array;
+  association = choice.association;
+  const char* selectedName = choice.requested.empty() ? nullptr : choice.requested.c_str();
   const bool onPoints = tensors && association == vtkDataObject::FIELD_ASSOCIATION_POINTS &&
     input->GetPointData()->GetAbstractArray(tensors->GetName()) == tensors;
   if (!onPoints)

@@ -7,6 +7,9 @@
 #include <vtkDataArray.h>
 #include <vtkType.h>
 
+class vtkDataSet;
+class vtkInformation;
+
 #include <string>
 
 namespace dtivtk
@@ -45,6 +48,34 @@ enum TensorStatusValue : unsigned char
 /// Checks that `array` can hold tensors (9 components, row-major, or 6 in VTK's symmetric order
 /// XX YY ZZ XY YZ XZ). On failure returns false and says what was wrong in `why`.
 bool CheckTensorArray(vtkDataArray* array, std::string& why);
+
+/// What a filter's tensor array selection (its input array 0, the "Tensors" property) resolves
+/// to: the one rule of DTI Tensor Measures, DTI Fiber Tracking and DTI Spiral Curl.
+struct TensorChoice
+{
+  vtkDataArray* array = nullptr; ///< null: nothing found (CheckTensorArray says so)
+  int association = 0;           ///< vtkDataObject::FIELD_ASSOCIATION_POINTS or _CELLS
+  std::string requested;         ///< the name asked for ("" for the active tensors)
+  std::string warning;           ///< non-empty: the caller shows it (vtkWarningMacro)
+};
+
+/// How a missing named array is treated.
+enum class MissingTensors
+{
+  Fail,              ///< no array (the caller's error names the missing one)
+  UseActivePointTensors ///< the input's active point tensors, with a warning: ParaView's panel
+                        ///< may default the name to another input's (the seed source's) array
+};
+
+/// Resolves `selected` / `association` (what GetInputArrayToProcess(0, ...) returned) with the
+/// selection information `selection` (GetInputArrayInformation(0)) on `input`:
+/// - the selected array, when the input has it;
+/// - no name, the panel's "(active tensors)" entry, or a field-array selection (never a tensor
+///   field: an older state, or a default picked from another source; with a warning): the
+///   input's active point tensors, else (when `cellsToo`) its active cell tensors;
+/// - a name the input lacks: as `missing` says.
+TensorChoice ChooseTensors(vtkDataArray* selected, int association, vtkInformation* selection,
+  vtkDataSet* input, bool cellsToo, MissingTensors missing);
 
 /// The component order of a checked tensor array.
 inline dti::ComponentOrder TensorOrder(vtkDataArray* array)

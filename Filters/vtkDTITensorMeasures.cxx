@@ -63,34 +63,13 @@ vtkDataArray* vtkDTITensorMeasures::SelectTensors(
   vtkInformationVector** inputVector, vtkDataSet* input, int& association)
 {
   association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* tensors = this->GetInputArrayToProcess(0, inputVector, association);
-  vtkInformation* selection = this->GetInputArrayInformation(0);
-  const char* selectedName = selection->Get(vtkDataObject::FIELD_NAME());
-  const bool named = selectedName && *selectedName;
-  const bool fieldSelection = selection->Has(vtkDataObject::FIELD_ASSOCIATION()) &&
-    selection->Get(vtkDataObject::FIELD_ASSOCIATION()) == vtkDataObject::FIELD_ASSOCIATION_NONE;
-  if (fieldSelection)
-  {
-    // A field array is never a tensor field (an older state, or a default picked from another
-    // source's output): the active tensors are meant.
-    vtkWarningMacro(<< "'" << (named ? selectedName : "") << "' is a field array, expected a "
-                    << "point or cell array of 6 or 9 components: using the input's active "
-                    << "tensors instead.");
-    tensors = nullptr;
-  }
-  if (!tensors && (!named || fieldSelection))
-  {
-    // No array chosen (e.g. a pvpython proxy made before its input ran): the active tensors,
-    // of the points, else of the cells.
-    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-    tensors = input->GetPointData()->GetTensors();
-    if (!tensors && input->GetCellData()->GetTensors())
-    {
-      association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
-      tensors = input->GetCellData()->GetTensors();
-    }
-  }
-  return tensors;
+  vtkDataArray* selected = this->GetInputArrayToProcess(0, inputVector, association);
+  const dtivtk::TensorChoice c = dtivtk::ChooseTensors(selected, association,
+    this->GetInputArrayInformation(0), input, true, dtivtk::MissingTensors::Fail);
+  if (!c.warning.empty())
+    vtkWarningMacro(<< c.warning);
+  association = c.association;
+  return c.array;
 }
 
 namespace
