@@ -85,9 +85,9 @@ public:
 
   /// Fits `count` voxels, voxel v's signals at signals + v * VolumeCount(), into out[v]. Where
   /// the CPU has AVX2 and FMA, OLS, WLS and IWLS run 4 voxels at once, vectorised across them
-  /// (DTITensorFitLanes.h); NLLS, voxels with an unusable signal or a singular fit, and other
-  /// CPUs go through Fit. A voxel's result depends on its signals only (not on `count` or its
-  /// place in the batch) and equals Fit's to rounding (~1e-13 relative).
+  /// (DTITensorFitLanes.h); NLLS, RESTORE, voxels with an unusable signal or a singular fit,
+  /// and other CPUs go through Fit. A voxel's result depends on its signals only (not on
+  /// `count` or its place in the batch) and equals Fit's to rounding (~1e-13 relative).
   void FitBatch(const double* signals, std::size_t count, Workspace& w, Result* out) const;
 
   /// "avx2-fma" or "one voxel a call": how FitBatch fits with these options on this CPU.
