@@ -14,11 +14,11 @@ target_compile_features(DTICore PUBLIC cxx_std_17)
 set_target_properties(DTICore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(DTICore PRIVATE -Wall -Wextra -Wpedantic)
-  # No FMA contraction anywhere but in the one file built for it (DTISpiralCurlWarmStep.h): the
+  # No FMA contraction anywhere but in the one file built for it (DTIEigenWarmStep.h): the
   # SSE2 and AVX2 steps must give the same bits, and GCC contracts by default in GNU mode.
   target_compile_options(DTICore PRIVATE -ffp-contract=off)
   if (CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-    set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/DTISpiralCurlWarmStepFma.cxx"
+    set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/DTIEigenWarmStepFma.cxx"
       PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=fast")
     # The tensor fit's batched kernel (DTITensorFitLanes.h) is built for AVX2 + FMA only.
     set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/DTITensorFitLanesAvx2.cxx"

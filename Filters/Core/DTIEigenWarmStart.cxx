@@ -1,4 +1,4 @@
-// DTISpiralCurlWarmFrame.cxx: warm-started eigen-analysis along a fiber (see the header).
+// DTIEigenWarmStart.cxx: warm-started eigen-analysis along a fiber (see the header).
 //
 // One step, with V = (v0, v1, v2) the current frame and A = V^T D V (D scaled as in
 // DTIEigenSystem.cxx: by the exact power of two that brings max|entry| into [0.5, 1)):
@@ -16,10 +16,10 @@
 //   and eigenvalue errors of 1e-10; see InverseSqrtNearOne).
 // The last step (rho <= kWarmAcceptRatio on entry) leaves eigenvector errors ~rho^3 and
 // eigenvalue errors ~rho^3 g, i.e. at the rounding level of the products themselves.
-#include "DTISpiralCurlWarmFrame.h"
+#include "DTIEigenWarmStart.h"
 
 #include "DTIFloatBits.h"
-#include "DTISpiralCurlWarmStep.h"
+#include "DTIEigenWarmStep.h"
 
 #include <Eigen/Geometry>
 
@@ -30,8 +30,6 @@
 #include <cstring>
 
 namespace dti
-{
-namespace curl
 {
 namespace
 {
@@ -118,7 +116,7 @@ inline bool ScaledTensor(const Tensor& d, Eigen::Matrix3d& s, int& e)
 
 // The lockstep step, chosen at run time: AVX2 where the CPU has it, else SSE2; the two give the
 // same bits (no FMA, sums in a fixed order), so the curl's output is the same on every x86-64
-// CPU. The FMA build (DTISpiralCurlWarmStepFma.cxx) differs in the last bits and is not chosen
+// CPU. The FMA build (DTIEigenWarmStepFma.cxx) differs in the last bits and is not chosen
 // by default: its gain on the curl filter's workloads was within the noise of BenchSpiralCurl
 // (DTI_WARM_STEP=fma against avx2, 2026-12-18), not worth output that depends on the CPU; tests
 // and benchmarks can still ask for it (UseWarmStep). Both WarmEigenSystem and FiberEigenSystems
@@ -410,5 +408,4 @@ void FiberEigenSystems(const Tensor* d, std::int64_t m, EigenSystem* out, WarmFr
     }
   }
 }
-} // namespace curl
 } // namespace dti

@@ -1,4 +1,4 @@
-// DTISpiralCurlWarmFrame.h: the eigen-analysis of the tensors along one fiber, warm-started
+// DTIEigenWarmStart.h: the eigen-analysis of the tensors along one fiber, warm-started
 // from the previous vertex's frame.
 //
 // Tensors along a tracked (or resampled) fiber change little from vertex to vertex, so the
@@ -8,7 +8,7 @@
 // rho = max |b_ij| / min g_ij (cubic convergence, like a Newton step). WarmEigenSystem repeats
 // such steps until rho <= kWarmAcceptRatio on entry to a step, so that the last step leaves
 // errors at the rounding level of the products themselves (measured in
-// Testing/Cxx/TestSpiralCurlWarmFrame.cxx: as accurate as the full solver). A step costs two
+// Testing/Cxx/TestEigenWarmStart.cxx: as accurate as the full solver). A step costs two
 // 3x3 products, three divisions and ~60 more multiplications and additions, no square root;
 // FiberEigenSystems runs four chains as the lanes of one vector (docs/spiral-curl.md, Speed:
 // ~80 ns per tensor against ~180 for the full solver on tracked-like fibers).
@@ -30,8 +30,6 @@
 #include <cstdint>
 
 namespace dti
-{
-namespace curl
 {
 /// Smallest relative eigenvalue gap the warm step accepts (the guarded closed form hands over
 /// at the same gap).
@@ -64,7 +62,7 @@ struct WarmFrame
   std::int64_t stepCount = 0;
 };
 
-/// The builds of the lockstep step (DTISpiralCurlWarmStep.h). Sse2 and Avx2 (no FMA) give the
+/// The builds of the lockstep step (DTIEigenWarmStep.h). Sse2 and Avx2 (no FMA) give the
 /// same bits; Fma (AVX2 with fused multiply-adds) differs from them in the last bits, within
 /// the same error bounds. By default (Fastest) AVX2 or SSE2 runs, whichever the CPU has: the same
 /// bits on every x86-64 CPU; Fma only when asked for.
@@ -101,5 +99,4 @@ int WarmLanes(std::int64_t m);
 /// WarmEigenSystem along its run bit for bit. Adds the chains' counts to `statistics` if given.
 void FiberEigenSystems(
   const Tensor* d, std::int64_t m, EigenSystem* out, WarmFrame* statistics = nullptr);
-} // namespace curl
 } // namespace dti

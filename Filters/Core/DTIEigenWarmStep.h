@@ -1,12 +1,12 @@
-// DTISpiralCurlWarmStep.h: the lockstep perturbation step of the warm-started eigen-analysis
-// (DTISpiralCurlWarmFrame.cxx has the derivation), shared by the translation units that compile
-// it for different instruction sets: DTISpiralCurlWarmFrame.cxx (SSE2, and AVX2 without FMA)
-// and DTISpiralCurlWarmStepFma.cxx (AVX2 with FMA contraction, ~30% fewer instructions).
+// DTIEigenWarmStep.h: the lockstep perturbation step of the warm-started eigen-analysis
+// (DTIEigenWarmStart.cxx has the derivation), shared by the translation units that compile
+// it for different instruction sets: DTIEigenWarmStart.cxx (SSE2, and AVX2 without FMA)
+// and DTIEigenWarmStepFma.cxx (AVX2 with FMA contraction, ~30% fewer instructions).
 // Everything here has internal linkage, so that no copy compiled for AVX2 can stand in for
 // another (the linker merges inline functions with external linkage).
 #pragma once
 
-#include "DTISpiralCurlWarmFrame.h"
+#include "DTIEigenWarmStart.h"
 
 #include <cfloat>
 
@@ -20,8 +20,6 @@
 #endif
 
 namespace dti
-{
-namespace curl
 {
 namespace warm
 {
@@ -89,7 +87,7 @@ static inline Vd InverseSqrtNearOne(Vd x, Vm on)
   return y;
 }
 
-// One perturbation step (DTISpiralCurlWarmFrame.cxx) on every stepping lane. Branch-free: a
+// One perturbation step (DTIEigenWarmStart.cxx) on every stepping lane. Branch-free: a
 // step out of bounds only clears `ok` (its numbers are then discarded by Finish). The sums in a
 // fixed order: compiled without FMA contraction, the SSE2 and AVX2 versions give the same bits.
 static inline __attribute__((always_inline)) void StepLanes(Lanes& x)
@@ -172,9 +170,8 @@ static inline __attribute__((always_inline)) void StepLanes(Lanes& x)
 }
 
 
-/// StepLanes compiled with AVX2 and FMA (DTISpiralCurlWarmStepFma.cxx), or null where the
+/// StepLanes compiled with AVX2 and FMA (DTIEigenWarmStepFma.cxx), or null where the
 /// compiler could not build it.
 extern void (*const kStepLanesFma)(Lanes&);
 } // namespace warm
-} // namespace curl
 } // namespace dti

@@ -1,6 +1,6 @@
 // DTIFloatBits.h: exact power-of-two scaling, exponents, finiteness and the eigenvector sign
 // convention, shared by the full eigen-analysis (DTIEigenSystem.cxx) and its warm-started form
-// along fibers (DTISpiralCurlWarmFrame.cxx): both must scale a tensor by the same exact power
+// along fibers (DTIEigenWarmStart.cxx): both must scale a tensor by the same exact power
 // of two and fix signs the same way, so that they give the same frames.
 #pragma once
 

@@ -1,12 +1,10 @@
 // DTISpiralCurl.cxx: spiral curls of one fiber (see DTISpiralCurl.h for every rule).
 #include "DTISpiralCurl.h"
 
-#include "DTIMeasures.h"
-
-#include "DTIRandom.h"
-
 #include "DTIEigenSystem.h"
-#include "DTISpiralCurlWarmFrame.h"
+#include "DTIEigenWarmStart.h"
+#include "DTIMeasures.h"
+#include "DTIRandom.h"
 
 #include <Eigen/Geometry>
 
@@ -350,7 +348,7 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
     arc += length;
   }
 
-  // 2. The eigen-analysis, warm-started along the fiber (DTISpiralCurlWarmFrame.h).
+  // 2. The eigen-analysis, warm-started along the fiber (DTIEigenWarmStart.h).
   FiberEigenSystems(resampled ? tensor : tensors, m, eigen);
 
   // 3. Frames made continuous, and amplitudes. The tangent is only needed where e1 is

@@ -40,7 +40,7 @@
 // segment's direction. A fiber of one point (or only duplicate points) has no tangent.
 //
 // The eigen-analysis of a fiber's (resampled) tensors is warm-started from vertex to vertex
-// (DTISpiralCurlWarmFrame.h: the contract and accuracy of dti::ComputeEigenSystem, which it
+// (DTIEigenWarmStart.h: the contract and accuracy of dti::ComputeEigenSystem, which it
 // falls back to for first vertices, jumps and near-degenerate tensors).
 //
 // No heap allocation happens per vertex: the caller gives the output buffers; FiberCurl's
@@ -122,7 +122,7 @@ struct Source
 
 /// One curl vertex before the parameters that are cheap to change (A, W in the angle, phase)
 /// are applied: the curl is C = position + A (cos(W t + phi0) u2 + sin(W t + phi0) u3).
-/// Computing it needs the eigen-analysis (warm-started along the fiber, DTISpiralCurlWarmFrame.h:
+/// Computing it needs the eigen-analysis (warm-started along the fiber, DTIEigenWarmStart.h:
 /// ~60-80 ns per vertex, ~200 ns where the full solver is needed) and the frame rules;
 /// applying it takes ~10 ns, so a caller that keeps these can redo the curl for a new A, seed or
 /// phase without any eigen-analysis.
@@ -175,7 +175,7 @@ void AnalyzeFiber(const Parameters& p, const Vector3* points, const Tensor* tens
   std::int64_t n, Workspace& workspace, Analysis* analysis, Source* source);
 
 /// sin and cos of x[0..n) (errors below 3 ulp, and below 1e-18 absolute next to the zeros of
-/// sin and cos: TestSpiralCurlWarmFrame.cxx, SinCosWithinThreeUlpAwayFromZeros), for
+/// sin and cos: TestEigenWarmStart.cxx, SinCosWithinThreeUlpAwayFromZeros), for
 /// |x| <= kSinCosLimit; several times faster than std::sin and std::cos and vectorizable
 /// (SynthesizeFiber uses it, and std::sin / std::cos for fibers with larger angles).
 constexpr double kSinCosLimit = 1e5;

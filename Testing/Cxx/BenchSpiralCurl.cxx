@@ -18,7 +18,7 @@
 // vtkDTISpiralCurl runs when only the amplitude or the phase changed).
 #include "DTIEigenSystem.h"
 #include "DTISpiralCurl.h"
-#include "DTISpiralCurlWarmFrame.h"
+#include "DTIEigenWarmStart.h"
 
 #include <Eigen/Geometry>
 
@@ -245,7 +245,7 @@ void EigenTimings(const char* name, const Fibers& f, int repetitions)
   const std::size_t n = f.tensors.size();
   std::vector<dti::EigenSystem> out(n);
   std::vector<double> full, chain, lanes;
-  dti::curl::WarmFrame statistics;
+  dti::WarmFrame statistics;
   auto seconds = [](auto&& work) {
     const double begin = CpuSeconds(CLOCK_THREAD_CPUTIME_ID);
     work();
@@ -260,15 +260,15 @@ void EigenTimings(const char* name, const Fibers& f, int repetitions)
     chain.push_back(seconds([&] {
       for (std::size_t i = 0; i + 1 < f.start.size(); ++i)
       {
-        dti::curl::WarmFrame frame;
+        dti::WarmFrame frame;
         for (std::int64_t k = f.start[i]; k < f.start[i + 1]; ++k)
-          out[k] = dti::curl::WarmEigenSystem(f.tensors[k], frame);
+          out[k] = dti::WarmEigenSystem(f.tensors[k], frame);
       }
     }));
-    statistics = dti::curl::WarmFrame();
+    statistics = dti::WarmFrame();
     lanes.push_back(seconds([&] {
       for (std::size_t i = 0; i + 1 < f.start.size(); ++i)
-        dti::curl::FiberEigenSystems(f.tensors.data() + f.start[i], f.start[i + 1] - f.start[i],
+        dti::FiberEigenSystems(f.tensors.data() + f.start[i], f.start[i + 1] - f.start[i],
           out.data() + f.start[i], &statistics);
     }));
   }
@@ -288,15 +288,15 @@ int main(int argc, char** argv)
 {
   const int threads = argc > 1 ? std::max(1, std::atoi(argv[1])) : 2;
   // DTI_WARM_STEP=sse2|avx2|fma times one build of the warm eigen step (default: the one the
-  // plugin uses, dti::curl::WarmStep::Fastest).
+  // plugin uses, dti::WarmStep::Fastest).
   if (const char* step = std::getenv("DTI_WARM_STEP"))
   {
     const std::string s = step;
-    const auto which = s == "sse2" ? dti::curl::WarmStep::Sse2
-      : s == "avx2"                ? dti::curl::WarmStep::Avx2
-      : s == "fma"                 ? dti::curl::WarmStep::Fma
-                                   : dti::curl::WarmStep::Fastest;
-    if (!dti::curl::UseWarmStep(which))
+    const auto which = s == "sse2" ? dti::WarmStep::Sse2
+      : s == "avx2"                ? dti::WarmStep::Avx2
+      : s == "fma"                 ? dti::WarmStep::Fma
+                                   : dti::WarmStep::Fastest;
+    if (!dti::UseWarmStep(which))
     {
       std::fprintf(stderr, "DTI_WARM_STEP=%s: not on this CPU or build\n", step);
       return 1;

@@ -1,11 +1,11 @@
-// TestSpiralCurlWarmFrame.cxx: the fast kernels of the spiral curls' first execution: the
-// warm-started eigen-analysis along fibers (DTISpiralCurlWarmFrame.h) keeps the contract of
+// TestEigenWarmStart.cxx: the fast kernels of the spiral curls' first execution: the
+// warm-started eigen-analysis along fibers (DTIEigenWarmStart.h) keeps the contract of
 // dti::ComputeEigenSystem and its accuracy, and SinCos (DTISpiralCurl.h) is within an ulp.
 // Errors are measured against a long-double solution of each tensor and printed, so that
 // docs/spiral-curl.md can quote them; the bounds asserted are a few times the measured ones.
 #include "DTIEigenSystem.h"
+#include "DTIEigenWarmStart.h"
 #include "DTISpiralCurl.h"
-#include "DTISpiralCurlWarmFrame.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -24,7 +24,8 @@ namespace
 using dti::EigenSystem;
 using dti::Tensor;
 using dti::Vector3;
-namespace curl = dti::curl;
+namespace curl = dti::curl; // SinCos
+using namespace dti; // the warm start's WarmFrame, WarmEigenSystem, FiberEigenSystems
 
 Tensor FromFrame(const Eigen::Matrix3d& frame, const Vector3& l)
 {
@@ -132,10 +133,10 @@ struct Errors
   }
 };
 
-std::vector<EigenSystem> Warm(const std::vector<Tensor>& d, curl::WarmFrame* statistics = nullptr)
+std::vector<EigenSystem> Warm(const std::vector<Tensor>& d, WarmFrame* statistics = nullptr)
 {
   std::vector<EigenSystem> out(d.size());
-  curl::FiberEigenSystems(d.data(), static_cast<std::int64_t>(d.size()), out.data(), statistics);
+  FiberEigenSystems(d.data(), static_cast<std::int64_t>(d.size()), out.data(), statistics);
   return out;
 }
 
@@ -148,11 +149,11 @@ bool SameBits(const EigenSystem& a, const EigenSystem& b)
 } // namespace
 
 // DTI-like tracked fibers: nearly every vertex is solved warm, as accurately as the full solver.
-TEST(SpiralCurlWarmFrame, TrackedFibersAsAccurateAsFullSolver)
+TEST(EigenWarmStart, TrackedFibersAsAccurateAsFullSolver)
 {
   std::mt19937_64 rng(7);
   Errors warm, full;
-  curl::WarmFrame statistics;
+  WarmFrame statistics;
   for (int f = 0; f < 200; ++f)
   {
     const auto d = TrackedFiber(500, 0.05, 0.01, rng);
@@ -184,7 +185,7 @@ TEST(SpiralCurlWarmFrame, TrackedFibersAsAccurateAsFullSolver)
 // scales from 1e-300 to 1e300: the angle error stays ~eps / gap like the full solver's, the
 // degeneracy flags are the full solver's, and below kWarmMinimumGap the result is the full
 // solver's bit for bit.
-TEST(SpiralCurlWarmFrame, ClosingGapsKeepTheContract)
+TEST(EigenWarmStart, ClosingGapsKeepTheContract)
 {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -209,19 +210,19 @@ TEST(SpiralCurlWarmFrame, ClosingGapsKeepTheContract)
       frame = Eigen::AngleAxisd(0.02, axis).toRotationMatrix() * frame;
     }
     const auto out = Warm(d);
-    curl::WarmFrame chain;
+    WarmFrame chain;
     for (std::size_t k = 0; k < d.size(); ++k)
     {
       ExpectContract(out[k], "closing gap");
       const EigenSystem reference = dti::ComputeEigenSystem(d[k]);
       EXPECT_EQ(out[k].e1Defined, reference.e1Defined) << trial << " " << k;
       EXPECT_EQ(out[k].e3Defined, reference.e3Defined) << trial << " " << k;
-      if (gaps[k] < 0.9 * curl::kWarmMinimumGap)
+      if (gaps[k] < 0.9 * kWarmMinimumGap)
       {
         EXPECT_TRUE(SameBits(out[k], reference)) << trial << " " << k;
       }
       const std::int64_t before = chain.warmCount;
-      curl::WarmEigenSystem(d[k], chain);
+      WarmEigenSystem(d[k], chain);
       warmUsed += static_cast<int>(chain.warmCount - before);
       const Exact x = ExactEigen(d[k]);
       if (gaps[k] > 1e-10)
@@ -241,7 +242,7 @@ TEST(SpiralCurlWarmFrame, ClosingGapsKeepTheContract)
 }
 
 // D and 2^j D give bit-identical frames and exactly scaled eigenvalues, warm or not.
-TEST(SpiralCurlWarmFrame, ScaleInvariant)
+TEST(EigenWarmStart, ScaleInvariant)
 {
   std::mt19937_64 rng(3);
   const auto d = TrackedFiber(300, 0.05, 0.01, rng);
@@ -264,7 +265,7 @@ TEST(SpiralCurlWarmFrame, ScaleInvariant)
 
 // A random frame at every vertex: (nearly) every warm step is refused and the results are the
 // full solver's. Two minor eigenvalues that swap order along a smooth fiber: sorted, accurate.
-TEST(SpiralCurlWarmFrame, JumpsAndSwapsFallBackToTheFullSolver)
+TEST(EigenWarmStart, JumpsAndSwapsFallBackToTheFullSolver)
 {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -276,7 +277,7 @@ TEST(SpiralCurlWarmFrame, JumpsAndSwapsFallBackToTheFullSolver)
                                 .toRotationMatrix();
     jumps.push_back(FromFrame(r, Vector3(1.7, 0.5, 0.3)));
   }
-  curl::WarmFrame statistics;
+  WarmFrame statistics;
   const auto out = Warm(jumps, &statistics);
   Errors jumped;
   for (std::size_t k = 0; k < jumps.size(); ++k)
@@ -311,7 +312,7 @@ TEST(SpiralCurlWarmFrame, JumpsAndSwapsFallBackToTheFullSolver)
 
 // NaN, Inf, zero and negative-definite tensors in the middle of a fiber: the full solver's
 // statuses; the warm chain continues after them; identical tensors give identical results.
-TEST(SpiralCurlWarmFrame, BadTensorsDuplicatesAndDeterminism)
+TEST(EigenWarmStart, BadTensorsDuplicatesAndDeterminism)
 {
   std::mt19937_64 rng(9);
   auto d = TrackedFiber(200, 0.05, 0.01, rng);
@@ -336,53 +337,53 @@ TEST(SpiralCurlWarmFrame, BadTensorsDuplicatesAndDeterminism)
   EXPECT_LT(errors.scaledAngle, 8.0);
   // Deterministic, and every run of FiberEigenSystems is WarmEigenSystem along that run.
   const auto again = Warm(d);
-  const int lanes = curl::WarmLanes(static_cast<std::int64_t>(d.size()));
+  const int lanes = WarmLanes(static_cast<std::int64_t>(d.size()));
   EXPECT_EQ(lanes, 4);
   for (int c = 0; c < lanes; ++c)
   {
-    curl::WarmFrame chain;
+    WarmFrame chain;
     for (std::size_t k = c * d.size() / lanes; k < (c + 1) * d.size() / lanes; ++k)
     {
       EXPECT_TRUE(SameBits(again[k], out[k])) << k;
-      EXPECT_TRUE(SameBits(curl::WarmEigenSystem(d[k], chain), out[k])) << k;
+      EXPECT_TRUE(SameBits(WarmEigenSystem(d[k], chain), out[k])) << k;
     }
   }
-  EXPECT_EQ(curl::WarmLanes(0), 1);
-  EXPECT_EQ(curl::WarmLanes(31), 1);
-  EXPECT_EQ(curl::WarmLanes(32), 2);
+  EXPECT_EQ(WarmLanes(0), 1);
+  EXPECT_EQ(WarmLanes(31), 1);
+  EXPECT_EQ(WarmLanes(32), 2);
 }
 
 // Every build of the lockstep step this CPU can run (SSE2, AVX2, AVX2 with FMA; the fastest is
 // what the filter uses, so the others would otherwise go untested here): each is as accurate as
 // the full solver on tracked fibers, SSE2 and AVX2 agree bit for bit, FMA agrees with them to
 // rounding, and WarmEigenSystem runs the same build as FiberEigenSystems.
-TEST(SpiralCurlWarmFrame, StepBuildsAgree)
+TEST(EigenWarmStart, StepBuildsAgree)
 {
   struct Restore
   {
-    ~Restore() { curl::UseWarmStep(curl::WarmStep::Fastest); }
+    ~Restore() { UseWarmStep(WarmStep::Fastest); }
   } restore;
   std::mt19937_64 rng(11);
   std::vector<std::vector<Tensor>> fibers;
   for (int f = 0; f < 40; ++f)
     fibers.push_back(TrackedFiber(500, 0.05, 0.01, rng));
-  const curl::WarmStep builds[3] = { curl::WarmStep::Sse2, curl::WarmStep::Avx2,
-    curl::WarmStep::Fma };
+  const WarmStep builds[3] = { WarmStep::Sse2, WarmStep::Avx2,
+    WarmStep::Fma };
   const char* names[3] = { "SSE2", "AVX2", "FMA" };
   std::vector<std::vector<EigenSystem>> results[3];
   bool ran[3] = {};
   for (int b = 0; b < 3; ++b)
   {
-    ran[b] = curl::UseWarmStep(builds[b]);
+    ran[b] = UseWarmStep(builds[b]);
     if (!ran[b])
       continue;
     Errors errors;
     for (const auto& d : fibers)
     {
       results[b].push_back(Warm(d));
-      curl::WarmFrame chain; // one run (a fiber of 500 has four: compare the first)
+      WarmFrame chain; // one run (a fiber of 500 has four: compare the first)
       for (std::size_t k = 0; k < d.size() / 4; ++k)
-        EXPECT_TRUE(SameBits(curl::WarmEigenSystem(d[k], chain), results[b].back()[k]))
+        EXPECT_TRUE(SameBits(WarmEigenSystem(d[k], chain), results[b].back()[k]))
           << names[b] << " " << k;
       for (std::size_t k = 0; k < d.size(); ++k)
       {
@@ -428,7 +429,7 @@ TEST(SpiralCurlWarmFrame, StepBuildsAgree)
     EXPECT_LT(value, 4 * DBL_EPSILON) << names[b];
   }
   // The default build (what the curl filter runs) gives the SSE2 bits, on any x86-64 CPU.
-  ASSERT_TRUE(curl::UseWarmStep(curl::WarmStep::Fastest));
+  ASSERT_TRUE(UseWarmStep(WarmStep::Fastest));
   for (std::size_t f = 0; f < fibers.size(); ++f)
   {
     const std::vector<EigenSystem> fastest = Warm(fibers[f]);
@@ -445,7 +446,7 @@ TEST(SpiralCurlWarmFrame, StepBuildsAgree)
 // absolute bound (what the curl's offsets, amplitude x sin, feel), elsewhere to 3 ulp. (The
 // reduced argument is rounded once before the kernels, whose own error is below 1 ulp: 2.3 ulp
 // measured. fdlibm's tail argument would buy the last ulp at the cost of the curl's bits.)
-TEST(SpiralCurlWarmFrame, SinCosWithinThreeUlpAwayFromZeros)
+TEST(EigenWarmStart, SinCosWithinThreeUlpAwayFromZeros)
 {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> uniform(-curl::kSinCosLimit, curl::kSinCosLimit);
