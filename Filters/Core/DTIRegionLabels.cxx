@@ -150,6 +150,26 @@ bool OnInnerFace(const Region& r, const Vector3& q)
   return false;
 }
 
+// Whether both ends lie strictly inside one cell (off its faces): then the segment is in that
+// cell only. `cell` receives it.
+bool InOneCell(const Region& r, const Vector3& a, const Vector3& b, int cell[3])
+{
+  for (int k = 0; k < 3; ++k)
+  {
+    if (!(a[k] > 0.0 && a[k] < r.dims[k] && b[k] > 0.0 && b[k] < r.dims[k]))
+    {
+      return false;
+    }
+    const int ca = static_cast<int>(a[k]), cb = static_cast<int>(b[k]); // floor: positive
+    if (ca != cb || ca == a[k] || cb == b[k])
+    {
+      return false;
+    }
+    cell[k] = ca;
+  }
+  return true;
+}
+
 // Amanatides-Woo in integers, for the usual segment: it starts and ends inside cells (or on
 // the grid's outer faces) and crosses one face at a time. Anything else (an end, or the whole
 // segment, on an inner face, or a crossing through an edge or a corner) takes the general walk.
@@ -159,6 +179,11 @@ bool LabelsMeet(const Region& r, const Vector3& aIndex, const Vector3& bIndex)
 {
   const Vector3 half = Vector3::Constant(0.5);
   const Vector3 a = aIndex + half, b = bIndex + half, d = b - a;
+  int cell[3];
+  if (InOneCell(r, a, b, cell)) // the usual step of a tracker: one lookup
+  {
+    return (*r.wanted)[VoxelIndex(r, cell[0], cell[1], cell[2])] != 0;
+  }
   double t0, t1;
   if (!ClipToGrid(r, a, d, t0, t1))
   {
@@ -170,7 +195,6 @@ bool LabelsMeet(const Region& r, const Vector3& aIndex, const Vector3& bIndex)
   {
     return WalkEveryEvent(r, a, b, entry, t0, t1);
   }
-  int cell[3];
   double plane[3], tNext[3];
   std::ptrdiff_t stride[3] = { 1, r.dims[0], std::ptrdiff_t(r.dims[0]) * r.dims[1] };
   std::ptrdiff_t index = 0;
