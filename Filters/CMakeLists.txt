@@ -36,8 +36,6 @@ vtk_module_sources(DTIFibers::Filters
   PRIVATE
     vtkDTIFiberTrackingResults.cxx
     vtkDTIFiberTrackingRegions.cxx
-    vtkDTIImplicitRegions.cxx
-    vtkDTIImplicitRegions.h
     vtkDTIFiberSeeds.h)
 vtk_module_link(DTIFibers::Filters PRIVATE DTICore)
 # vtkDTINrrdReader parses NRRD with Teem's nrrd library (Debian libteem-dev). Found by hand:

@@ -138,6 +138,89 @@ bool IndexMap(vtkImageData* image, dti::Affine3& map, std::string& why)
     dti::Vector3(extent[0], extent[2], extent[4]);
   return true;
 }
+// The shape's own implicit function in local coordinates, up to a positive factor.
+double LocalValue(const dti::Region& r, const dti::Vector3& x)
+{
+  switch (r.shape)
+  {
+    case dti::RegionShape::Box:
+    {
+      const dti::Vector3 c = 0.5 * (r.lo + r.hi), half = 0.5 * (r.hi - r.lo);
+      return ((x - c).cwiseAbs() - half).maxCoeff();
+    }
+    case dti::RegionShape::Sphere:
+      return (x - r.center).squaredNorm() - r.radius * r.radius;
+    case dti::RegionShape::Plane:
+      return r.normal.dot(x - r.origin);
+    case dti::RegionShape::Cylinder:
+    {
+      const dti::Vector3 a = r.axis.normalized(), d = x - r.center;
+      return (d - d.dot(a) * a).squaredNorm() - r.radius * r.radius;
+    }
+    case dti::RegionShape::Labels:
+      break;
+  }
+  return 0.0;
+}
+
+// Points around the shape, in local coordinates: inside, near the boundary on both sides, far.
+std::vector<dti::Vector3> Landmarks(const dti::Region& r)
+{
+  dti::Vector3 c = dti::Vector3::Zero(), size = dti::Vector3::Ones();
+  switch (r.shape)
+  {
+    case dti::RegionShape::Box:
+      c = 0.5 * (r.lo + r.hi);
+      size = (0.5 * (r.hi - r.lo)).cwiseMax(1e-3);
+      break;
+    case dti::RegionShape::Sphere:
+    case dti::RegionShape::Cylinder:
+      c = r.center;
+      size.setConstant(std::max(r.radius, 1e-3));
+      break;
+    case dti::RegionShape::Plane:
+      c = r.origin;
+      break;
+    case dti::RegionShape::Labels:
+      break;
+  }
+  std::vector<dti::Vector3> points;
+  for (double scale : { 0.3, 0.7, 1.3, 2.5 })
+    for (int k = 0; k < 27; ++k)
+    {
+      const dti::Vector3 dir(k % 3 - 1.0, (k / 3) % 3 - 1.0, k / 9 - 1.0);
+      points.push_back(c + scale * dir.cwiseProduct(size));
+    }
+  return points;
+}
+
+// FunctionValue of `f` agrees in sign with the region at every landmark that is not on the
+// boundary: the conversion read the function as VTK evaluates it.
+bool Agrees(vtkImplicitFunction* f, const dti::Region& r, std::string& why)
+{
+  const Eigen::Matrix3d inverse = r.worldToLocal.linear.inverse();
+  const std::vector<dti::Vector3> landmarks = Landmarks(r);
+  double scale = 0.0;
+  for (const dti::Vector3& x : landmarks)
+    scale = std::max(scale, std::abs(LocalValue(r, x)));
+  for (const dti::Vector3& local : landmarks)
+  {
+    const double ours = LocalValue(r, local);
+    if (!(std::abs(ours) > 1e-6 * scale))
+      continue;
+    dti::Vector3 world = inverse * (local - r.worldToLocal.translation);
+    double x[3] = { world[0], world[1], world[2] };
+    const double theirs = f->FunctionValue(x);
+    if ((ours < 0.0) != (theirs < 0.0))
+    {
+      why = std::string("its function (") + f->GetClassName() +
+        ") does not behave as the shape it claims to be; expected vtkBox, vtkSphere, vtkPlane "
+        "or vtkCylinder semantics";
+      return false;
+    }
+  }
+  return true;
+}
 } // namespace
 
 bool RegionFromFunction(vtkImplicitFunction* function, dti::Region& region, std::string& why)
@@ -149,7 +232,7 @@ bool RegionFromFunction(vtkImplicitFunction* function, dti::Region& region, std:
   }
   region.worldToLocal = map;
   why = region.Problem();
-  return why.empty();
+  return why.empty() && Agrees(function, region, why);
 }
 
 bool LabelRegions(vtkImageData* image, const std::vector<double>& labels,

@@ -1,6 +1,8 @@
 // vtkDTIFiberSelectionRegions.h: ParaView's implicit functions and a label image as the
-// regions of Filters/Core/DTIRegion.h (private to vtkDTIFiberSelection; the lead's tracker
-// integration may use them too).
+// regions of Filters/Core/DTIRegion.h, for DTI Fiber Selection and DTI Fiber Tracking (one
+// conversion, so that tracking with regions and selecting afterwards decide alike). Each
+// function's conversion is checked against its own FunctionValue at landmarks around the shape,
+// so that a subclass that changes the function's meaning is refused instead of misread.
 #pragma once
 
 #include "DTIRegion.h"

@@ -1,10 +1,10 @@
 // vtkDTIFiberTracking's regions of interest (a translation unit of its own, as
-// vtkDTIFiberTrackingResults.cxx): the implicit functions as properties, and their conversion
-// into the tracker's dti::RegionSet (vtkDTIImplicitRegions.h).
+// vtkDTIFiberTrackingResults.cxx): the implicit functions as properties, converted into the
+// tracker's dti::RegionSet as DTI Fiber Selection converts them (vtkDTIFiberSelectionRegions.h).
 #include "vtkDTIFiberTracking.h"
 
 #include "DTIRegion.h"
-#include "vtkDTIImplicitRegions.h"
+#include "vtkDTIFiberSelectionRegions.h"
 
 #include <vtkImplicitFunction.h>
 
@@ -37,10 +37,9 @@ vtkMTimeType vtkDTIFiberTracking::GetMTime()
 
 bool vtkDTIFiberTracking::MakeRegions(dti::RegionSet& regions)
 {
-  std::string why;
-  if (!dtivtk::AddRegion(this->IncludeRegion, "IncludeRegion", regions.include, why) ||
-    !dtivtk::AddRegion(this->ExcludeRegion, "ExcludeRegion", regions.exclude, why) ||
-    !dtivtk::AddRegion(this->EndRegion, "EndRegion", regions.end, why))
+  std::string why, warning;
+  if (!dtivtk::selection::BuildRegionSet(this->IncludeRegion, this->ExcludeRegion,
+        this->EndRegion, nullptr, {}, {}, regions, why, warning))
   {
     vtkErrorMacro("Cannot track fibers: " << why << ".");
     return false;

@@ -96,7 +96,6 @@
       <Hints>
         <ShowInMenu category="DTI" icon=":/DTIFibers/Icons/DTITractProfile.svg" />
         <View type="XYChartView" port="0" />
-        <View type="RenderView" port="1" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

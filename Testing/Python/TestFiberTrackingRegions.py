@@ -150,8 +150,8 @@ for label, configure in (("negative radius", lambda s: setattr(s, "Radius", -1.0
     configure(t.IncludeRegion)
     with CapturedErrors() as log:
         out = dtitest.fetch(t)
-    check("IncludeRegion" in log.text and out.GetNumberOfCells() == 0,
-          "%s: error naming IncludeRegion, empty output (%r)" % (label, log.text[:160]))
+    check("include region" in log.text and out.GetNumberOfCells() == 0,
+          "%s: error naming the include region, empty output (%r)" % (label, log.text[:200]))
 t = track(IncludeRegion="Box")
 set_box(t.IncludeRegion, lo, hi)
 t.IncludeRegion.Length = [0, 1, 1]

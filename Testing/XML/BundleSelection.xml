@@ -17,8 +17,8 @@
      empty frame first would make ParaView open a second 3D view for the core fiber), and the
      chart shows Mean, Percentile5 and Percentile95 against Position (mm), compared with
      GUIBundleSelectionChart.png. The Output Messages dock is closed after the profile is
-     added: ParaView 5.11 warns there that it has no pipeline icon named "RenderView" (the View
-     hint of the profile's port 1). The render view (the selection lit by FA, its core fiber,
+     added (an earlier XML warned there about a pipeline icon; closing a hidden dock is
+     harmless). The render view (the selection lit by FA, its core fiber,
      the box widget of the selected filter) is compared with GUIBundleSelection.png. Without
      the drag both pictures differ from their baselines (image errors 874 and 596, threshold
      10), so the test checks that the drag took effect. -->
