@@ -1,6 +1,7 @@
 # The plugin's tests: C++ unit tests of the core, pvpython tests of the proxies, XML-driven GUI
 # tests. Python and GUI tests render: run them under an X server (scripts/test uses Xvfb).
 add_subdirectory(Cxx)
+add_subdirectory(Benchmarks)
 
 # The plugin as built (generator expressions: ctest gets the real path).
 set(DTIFIBERS_PLUGIN_DIR "$<TARGET_FILE_DIR:DTIFibers>")

@@ -24,7 +24,7 @@ Files and conventions, how the peers see the same world gradients g:
   with the tensor, as ours and the others do); output 7 values (confidence xx xy xz yy yz zz).
 - DIPY gets the signals and the same g (the bvec file read back with its x flip undone) and
   fits in process: TensorModel(gradient_table(bvals, g), fit_method=...).fit(data).
-- Ours: Testing/Cxx/BenchTensorFit --fit (the core in process, 1 and 2 threads, std::thread).
+- Ours: Testing/Benchmarks/BenchTensorFit --fit (the core in process, 1 and 2 threads, std::thread).
 Errors against the truth per voxel (eigenvalues clamped at 0): |FA - FA_true|, |MD - MD_true| / MD_true, the angle of e1 to
 the true e1 (degrees, over the voxels with true cl >= 0.25 where e1 is defined); mean and 95th
 percentile. Rates: voxels / s; ours in process; MRtrix3 and Teem: (whole run - the same run on

@@ -6,7 +6,7 @@ Usage (from the top of the tree, after building):
     /usr/bin/python3 Testing/Benchmarks/tracking_benchmark.py [--build build] [--repeat 5]
 Writes docs/tracking-accuracy.md (tables) and docs/tracking-accuracy.png (log-log plot).
 
-Fields: the Circles phantom of issue 4 (64 x 64 x 8 voxels of 1 mm, eigenvalues 1.7, 0.3, 0.3
+Fields: the Circles phantom of the tracking targets (64 x 64 x 8 voxels of 1 mm, eigenvalues 1.7, 0.3, 0.3
 e-3 mm^2/s, isotropic within 0.707 mm of the axis), 1000 seeds at radii 2-28 mm (z = 0,
 golden-angle azimuths), 60 mm each way, FA stop 0.1. Error: distance of every fiber point to
 the exact circle through its seed (mean and max over all points). And BenchTracking's ellipse

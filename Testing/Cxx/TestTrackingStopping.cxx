@@ -1,5 +1,5 @@
 // TestTrackingStopping.cxx: every stopping reason, tested at every stage, and the stiff and
-// extreme cases of issue 4 (each with a defined outcome: a termination reason, a bounded error,
+// extreme cases (each with a defined outcome: a termination reason, a bounded error,
 // no NaN).
 #include "DTIEigenSystem.h"
 #include "TrackingTestFields.h"

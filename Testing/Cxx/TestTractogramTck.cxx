@@ -1,6 +1,6 @@
 // TestTractogramTck.cxx: MRtrix3 .tck / .tsf in the core (DTITck.cxx): what we write we parse
 // to the bit, both byte orders, zero-vertex streamlines, repeated keys, the NaN / Inf
-// separators' edge cases, and every bad input of issue 16 for these formats with its error.
+// separators' edge cases, and every bad input of these formats with its error.
 #include "DTITractogram.h"
 
 #include <gtest/gtest.h>

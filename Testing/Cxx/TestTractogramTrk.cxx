@@ -1,7 +1,7 @@
 // TestTractogramTrk.cxx: TrackVis .trk in the core (DTITrk.cxx): nibabel's voxmm -> RAS affine
 // (half-voxel shift, voxel_order reorientation, vox_to_ras) checked against hand-composed
 // values, both byte orders, scalars and properties with nibabel's encoded widths, zero-vertex
-// streamlines, what we write parsed back, and every bad input of issue 16 with its error.
+// streamlines, what we write parsed back, and every bad input with its error.
 #include "DTITractogram.h"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 //
 // Files are built here entry by entry (stored with dti::zip::Writer, deflated with zlib), so
 // that each test controls exactly what the reader sees: N and N + 1 offsets, float16, the
-// directory form, and the bad inputs of issue 16 (truncation, counts that disagree, offsets that
+// directory form, and the bad inputs (truncation, counts that disagree, offsets that
 // decrease or run past the end, 10^12 streamlines, deflated entries, malformed JSON).
 #include "DTITractogram.h"
 #include "DTIZip.h"

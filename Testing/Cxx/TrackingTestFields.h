@@ -19,7 +19,7 @@ using dti::Vector3;
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// The circle field of issue 4's target: l = (1.7, 0.3, 0.3) e-3 mm^2/s.
+/// The circle field of the tracking targets: l = (1.7, 0.3, 0.3) e-3 mm^2/s.
 inline dti::phantom::Parameters CircleParameters(std::array<int, 3> dims = { { 64, 64, 8 } },
   std::array<double, 3> spacing = { { 1.0, 1.0, 1.0 } })
 {

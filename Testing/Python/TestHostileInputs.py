@@ -1,4 +1,4 @@
-"""The hostile-input suite (issue 23): bad tensors, absurd parameters, broken files and
+"""The hostile-input suite: bad tensors, absurd parameters, broken files and
 degenerate geometry for every proxy (DTI Phantom, DTI Tensor Measures, DTI Nrrd Reader, DTI
 Fiber Tracking, DTI Spiral Curl) and the Illuminated Shadowed Lines representation. Each case
 must give a clear error (one of its words) and an empty output, or no error and a finite

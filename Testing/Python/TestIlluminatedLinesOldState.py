@@ -1,4 +1,4 @@
-"""Illuminated Shadowed Lines (issue 21): a state file from before the view-wide shadow map
+"""Illuminated Shadowed Lines: a state file from before the view-wide shadow map
 still loads. Testing/Data/states/IlluminatedLinesTwoDatasets.pvsm holds two line datasets in one
 view (a line along x, a line along y 5 mm above it, light 30 degrees from the view axis, as in
 TestIlluminatedLinesViewShadows) with the property names of the representation's XML before

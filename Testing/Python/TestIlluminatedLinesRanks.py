@@ -1,7 +1,7 @@
-"""Illuminated Shadowed Lines on a data-parallel render (issue 21): under `mpiexec -n 2 pvbatch`
+"""Illuminated Shadowed Lines on a data-parallel render: under `mpiexec -n 2 pvbatch`
 the shadow map holds every rank's lines, so a line on rank 1 shadows a line on rank 0 and the
 2-rank picture equals the 1-rank one. The scene (illuminated_lines_ranks.py) puts the far line
-on rank 0 and the near line above it on rank 1; each rank's map alone (before issue 21) left
+on rank 0 and the near line above it on rank 1; each rank's map alone (before the view-wide map) left
 the far line unshadowed on 2 ranks. Runs OpenMPI's mpiexec (as root it needs
 OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1, set here for the child
 processes; --oversubscribe for 2 ranks on fewer cores)."""

@@ -1,4 +1,4 @@
-"""Illuminated Shadowed Lines, one shadow map per view and light (issue 21): two datasets in
+"""Illuminated Shadowed Lines, one shadow map per view and light: two datasets in
 one view shadow each other and not themselves, measured on pixels as in
 TestIlluminatedLinesShadows (a line along x, a line along y 5 mm above it, light 30 degrees from
 the view axis), with the two lines in separate sources. The lines are placed so that the near

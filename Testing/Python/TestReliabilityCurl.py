@@ -1,5 +1,5 @@
-"""DTI Spiral Curl on requests that do not fit, huge requests and misplaced tensors (issue 23,
-items 4, 5 and 7): a clear error and an empty output, never an abort of the process.
+"""DTI Spiral Curl on requests that do not fit, huge requests and misplaced tensors: a
+clear error and an empty output, never an abort of the process.
 
 - The memory budget (vtkDTIMemoryBudget.h): an output that cannot fit is refused before anything
   is allocated, with its size and how to lower it (Frequency 1e4, SamplesPerTurn 1000 on one

@@ -1,4 +1,4 @@
-"""DTI Tensor Measures on valid default pipelines and hostile selections (issue 23, items 3 and 6):
+"""DTI Tensor Measures on valid default pipelines and hostile selections:
 
 - the paper's own phantoms (Fig. 4(a), Fig. 4(c)) with default measures give no warning: an
   eigenvalue that is 0 in exact arithmetic and -1e-20 after rounding is 0 (the tolerance of

@@ -1,4 +1,4 @@
-"""DTI Nrrd Reader on hostile input (issue 23, items 4, 6 and 7): each case gets a clear error
+"""DTI Nrrd Reader on hostile input: each case gets a clear error
 (or a defined result), never a crash:
 
 - a file whose samples and output arrays cannot fit the memory budget (vtkDTIMemoryBudget.h:

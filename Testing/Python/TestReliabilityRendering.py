@@ -1,4 +1,4 @@
-"""Illuminated Shadowed Lines on degenerate input and absurd parameters (issue 23, items 6, 7):
+"""Illuminated Shadowed Lines on degenerate input and absurd parameters:
 
 - a zero-length fiber (all points identical) draws nothing on screen and casts no shadow,
   while a short real segment and a segment seen end-on from the light (a point in the map,

@@ -1,4 +1,4 @@
-"""DTI Fiber Tracking on hostile requests (issue 23, items 4-7): one check per finding of the
+"""DTI Fiber Tracking on hostile requests: one check per finding of the
 sweep, each with its reproducer in ../shared/repro/reliability/.
 
 - Out of memory (tracking_badalloc_abort.py): the Circles phantom seeded everywhere with

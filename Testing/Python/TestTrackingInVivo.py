@@ -1,4 +1,4 @@
-"""DTI Fiber Tracking on real in-vivo tensors (issue 23, item 1): identical physics gives
+"""DTI Fiber Tracking on real in-vivo tensors: identical physics gives
 identical fibers.
 
 The b = 3000 crop of MRtrix3's test data (Testing/Data/invivo/dwi-6x8x9.mif, 6x8x9 voxels of

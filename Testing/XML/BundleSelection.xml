@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- GUI test of issue 18 by clicks: DTI Phantom (Brain-like) -> DTI Fiber Tracking (defaults:
+<!-- GUI test of bundle selection and profiling by clicks: DTI Phantom (Brain-like) -> DTI Fiber Tracking (defaults:
      every voxel seeds, Illuminated Shadowed Lines) -> DTI Fiber Selection with Include Region =
      Box, typed into the panel's box fields (Position -8 -26 -8, Length 16 8 16: around the
      oblique bundle low in the middle, 523 fibers), then dragged in the 3D view with the middle

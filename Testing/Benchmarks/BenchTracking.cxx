@@ -1,4 +1,4 @@
-// BenchTracking.cxx: error against run time of the tracker's integrators (issue 4).
+// BenchTracking.cxx: error against run time of the tracker's integrators.
 //
 // Workload (the issue's target): Circles phantom, 64 x 64 x 8 voxels of 1 mm, eigenvalues
 // (1.7, 0.3, 0.3) e-3 mm^2/s; 1000 seeds at radii 2-28 mm (z = 0, golden-angle azimuths);
