@@ -4,8 +4,8 @@
 // Why a class of its own: the output is most of the filter's memory (a whole brain is 10^8
 // points and more), so it is written once, in its final precision and layout, and never copied:
 // - each column (points, FA, arc length, tensors) is one block of vtkDTIArrayMemory.h, grown
-//   without a copy (mremap) and with huge pages (measured: realloc copied 44 of the 80 ms the
-//   output cost on the Circles slice), filled in parallel from the threads' fiber buffers after
+//   without a copy (mremap) and with huge pages (realloc's copies were over half of the
+//   output's cost on the Circles slice when measured), filled in parallel from the threads' fiber buffers after
 //   each block of seeds, and handed to a VTK array without a copy at the end;
 // - single precision by default (12 bytes a point, 4 per scalar; the tracker's double results
 //   are rounded once, to nearest), double on request (OutputPrecision);

@@ -277,10 +277,10 @@ void GuardedFor(vtkIdType first, vtkIdType last, vtkIdType grain, Work&& work)
 
 // Blocks of fibers run one after the other, each in parallel: progress and abort in between.
 // Each block is cut into kChunksPerBlock chunks that the threads take in turn (vtkSMPTools'
-// default, 4 per thread, left a thread idle for up to a chunk of ~1 ms at the end of every
-// block: 7-10 ms of idle per thread in the 65-80 ms analysis of the helix fibers on 2 threads,
-// 3 ms with 64 chunks). With the fibers' vertex offsets the blocks are cut by vertex count, at
-// least one per kVerticesPerBlock vertices (~10-20 ms of analysis on 2 threads) while each
+// default, 4 per thread, left a thread idle for up to a chunk at the end of every block: about
+// a tenth of the helix fibers' analysis on 2 threads when measured, a third of that with 64
+// chunks). With the fibers' vertex offsets the blocks are cut by vertex count, at least one per
+// kVerticesPerBlock vertices (a small fraction of a second of analysis) while each
 // keeps kFibersPerBlock fibers to share out: few long fibers report progress and can be
 // aborted too (a single fiber is never split: its analysis runs along it).
 constexpr vtkIdType kChunksPerBlock = 64;

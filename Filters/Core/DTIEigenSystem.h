@@ -37,7 +37,8 @@ enum class EigenSolver
   /// backward stable, angle errors ~eps / gap.
   Iterative,
   /// Eigen::SelfAdjointEigenSolver::computeDirect (trigonometric roots of the characteristic
-  /// cubic, eigenvectors from cross products), about 1.9x faster on DTI-like tensors. Its errors
+  /// cubic, eigenvectors from cross products), about twice as fast on DTI-like tensors
+  /// (docs/eigen-solver-accuracy.md has the measured table). Its errors
   /// grow as ~0.2 eps / g (values) and ~4e-17 / g^2 rad (vectors) as a relative gap g closes:
   /// the plain formula returns meaningless pair vectors below g ~ 1e-7 while the computed gap
   /// still reads ~1e-8 (so the degeneracy flags would be wrong). Therefore tensors whose

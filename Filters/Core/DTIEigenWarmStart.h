@@ -11,7 +11,7 @@
 // Testing/Cxx/TestEigenWarmStart.cxx: as accurate as the full solver). A step costs two
 // 3x3 products, three divisions and ~60 more multiplications and additions, no square root;
 // FiberEigenSystems runs four chains as the lanes of one vector (docs/spiral-curl.md, Speed:
-// ~80 ns per tensor against ~180 for the full solver on tracked-like fibers).
+// about half the full solver's time per tensor on tracked-like fibers).
 //
 // It hands the tensor to dti::ComputeEigenSystem (and restarts the warm frame from its result)
 // whenever the warm step is not safe: no previous frame (first vertex), NaN/Inf or zero tensor,

@@ -157,7 +157,7 @@ struct Measures
 };
 
 /// Measures from sorted eigenvalues l1 >= l2 >= l3 (unsorted input is sorted first). No heap
-/// allocation; ~16 ns.
+/// allocation; a small fraction of an eigen-analysis (docs/eigen-solver-accuracy.md).
 Measures ComputeMeasures(const Vector3& sortedEigenvalues);
 
 /// Eigenvalues (l1 >= l2 >= l3) with the given cl, cp, cs (cl + cp + cs = 1) and trace:

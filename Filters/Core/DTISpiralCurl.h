@@ -122,9 +122,9 @@ struct Source
 
 /// One curl vertex before the parameters that are cheap to change (A, W in the angle, phase)
 /// are applied: the curl is C = position + A (cos(W t + phi0) u2 + sin(W t + phi0) u3).
-/// Computing it needs the eigen-analysis (warm-started along the fiber, DTIEigenWarmStart.h:
-/// ~60-80 ns per vertex, ~200 ns where the full solver is needed) and the frame rules;
-/// applying it takes ~10 ns, so a caller that keeps these can redo the curl for a new A, seed or
+/// Computing it needs the eigen-analysis (warm-started along the fiber, DTIEigenWarmStart.h)
+/// and the frame rules; applying it costs about a tenth of that (docs/spiral-curl.md), so a
+/// caller that keeps these can redo the curl for a new A, seed or
 /// phase without any eigen-analysis.
 /// (No default values: AnalyzeFiber writes every field, and large arrays of these need not be
 /// filled first.)

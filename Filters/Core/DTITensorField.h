@@ -141,8 +141,8 @@ private:
   std::array<int, 3> MaximumBase{ { 0, 0, 0 } }; ///< n - 2 (0 along one-voxel axes)
   std::array<std::size_t, 3> Stride{ { 0, 0, 0 } }; ///< 0 along one-voxel axes
   /// The grid's own tensors (6 a voxel), unless borrowed: a DTIMemory block (huge pages, zero
-  /// until written; measured: a std::vector's zeroing and 4 KiB first touches took ~20 ms of a
-  /// 40 ms helix run).
+  /// until written: a std::vector's zeroing and 4 KiB first touches took half of a helix run
+  /// when measured).
   std::unique_ptr<double, MemoryDeleter> Tensors;
   const double* Data = nullptr; ///< the tensors read: Tensors.data() or borrowed values
   int Width = 6;                ///< doubles a voxel in Data: 6, or 9 when borrowed row-major

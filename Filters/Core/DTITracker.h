@@ -33,8 +33,8 @@
 //   fiber are traced together, one step of each at once, their stages interleaved statement
 //   by statement (TensorGrid::Sample2, ComputePrincipalDirections2): the halves are
 //   independent, so the processor overlaps their dependency chains (an evaluation is one long
-//   chain: interpolation, cubic, cross product, normalisation, next position); 1.5-1.8x the
-//   points per second of one half after the other. Each half does exactly the arithmetic it
+//   chain: interpolation, cubic, cross product, normalisation, next position), clearly more
+//   points per second than one half after the other (docs/tracking-accuracy.md). Each half does exactly the arithmetic it
 //   does alone, so the output is the same to the bit (Testing/Cxx/TestTrackingTogether.cxx).
 #pragma once
 
