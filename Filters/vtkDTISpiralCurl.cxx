@@ -1,5 +1,6 @@
 #include "vtkDTISpiralCurlInternals.h"
 
+#include "DTIMemory.h"
 #include "DTISpiralCurl.h"
 #include "vtkDTIMemoryBudget.h"
 #include "vtkDTITensorArrays.h"
@@ -28,12 +29,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkDTISpiralCurl);
 
-using dtivtk::curl::AdviseHugePages;
 using dtivtk::curl::AllocateTuples;
 using dtivtk::curl::Carried;
 using dtivtk::curl::InBlocks;
@@ -121,9 +123,10 @@ struct vtkDTISpiralCurl::AnalysisCache
   double cpRange[2] = { 0.0, 0.0 };
 
   std::vector<vtkIdType> offsets;                 ///< fiber c: [offsets[c], offsets[c + 1])
-  // One per output vertex. A plain array: AnalyzeFiber writes every entry, so the (80 bytes per
-  // vertex) storage is not zero-filled first.
-  std::unique_ptr<dti::curl::Analysis[]> analysis;
+  // One per output vertex, in a DTIMemory block (huge pages: one page fault per 2 MiB on the
+  // first touch, which is most of a first execution's cost on a VM). AnalyzeFiber writes every
+  // entry, so nothing is filled first.
+  std::unique_ptr<dti::curl::Analysis, dti::MemoryDeleter> analysis;
   vtkIdType capacity = 0;                         ///< entries of `analysis`
   vtkSmartPointer<vtkPolyData> skeleton;          ///< output lines and carried point arrays
 
@@ -403,9 +406,13 @@ int vtkDTISpiralCurl::CurlPolyData(vtkPolyData* input, vtkPolyData* output,
       }
       else
       {
-        key.analysis.reset(new dti::curl::Analysis[static_cast<std::size_t>(total)]);
+        const std::size_t n = static_cast<std::size_t>(std::max<vtkIdType>(total, 1));
+        void* block = dti::GrowMemory(nullptr, n * sizeof(dti::curl::Analysis));
+        if (!block)
+          throw std::bad_alloc();
+        key.analysis.reset(static_cast<dti::curl::Analysis*>(block));
+        std::uninitialized_default_construct_n(key.analysis.get(), n); // no-op constructors
         key.capacity = total;
-        AdviseHugePages(key.analysis.get(), sizeof(dti::curl::Analysis) * total);
       }
     }
     skeleton = this->Analyze(input, tensors, p, firstFiber, verticesAreInputPoints, key, out);

@@ -28,10 +28,6 @@
 #include <string>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h> // madvise
-#endif
-
 namespace dtivtk
 {
 namespace curl
@@ -77,29 +73,6 @@ struct TupleReader
 };
 
 using dtivtk::AllocateTuples; // vtkDTIArrayMemory.h: catchable, huge pages
-
-// For the analysis cache (made with new[]; output arrays come from AllocateTuples, whose
-// DTIMemory blocks are advised already): asks the kernel to back the 2 MiB-aligned interior of
-// a fresh, not yet touched buffer with transparent huge pages (Linux, THP in "madvise" or
-// "always" mode; a no-op elsewhere). The first touch of new memory is the largest single cost
-// of a first execution on a VM (one page fault per 4 KiB: ~200 MB of analysis and output per
-// million curl vertices); huge pages make that one fault per 2 MiB. Nothing changes in the
-// data; failures are harmless and ignored.
-inline void AdviseHugePages(void* data, std::size_t bytes)
-{
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t(1) << 21;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-  if (data && end > begin)
-  {
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  }
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
 
 // Carries one numeric AOS point array over the curl vertices of one fiber: vertex k of the fiber
 // is input vertex ids[sources[k].first] or, with weight w > 0, interpolated towards the next

@@ -23,6 +23,9 @@
 #   ./scripts/benchmark.sh fiber-selection -> docs/bundles.md DTI Fiber Selection timing (printed:
 #                                        1M fibers x 100 points, the filter on 2 and 1 threads,
 #                                        the core's BenchRegion, MRtrix3 tckedit on a .tck)
+#   ./scripts/benchmark.sh tracking-regions -> docs/bundles.md regions during tracking (printed:
+#                                        exclude / include regions in DTI Fiber Tracking against
+#                                        tracking then DTI Fiber Selection, Brain-like phantom)
 #   ./scripts/benchmark.sh rendering  -> docs/rendering-benchmark.md (table printed; long)
 #   ./scripts/benchmark.sh shadow-map -> docs/rendering.md shadow map size table (printed) and
 #                                        docs/shadow-map-accuracy.png
@@ -86,6 +89,9 @@ case "$which" in
         --threads "$threads" "$@"
     done
     "$DTI_BUILD/bin/BenchRegion" ;;
+  tracking-regions)
+    # docs/bundles.md: regions during DTI Fiber Tracking against selecting afterwards.
+    pvpython "$DTI_ROOT/Testing/Benchmarks/tracking_regions.py" --plugin "$(dti_plugin)" "$@" ;;
   rendering) dti_with_display pvpython --dr "$DTI_ROOT/Testing/Benchmarks/BenchLineRendering.py" --plugin "$(dti_plugin)" "$@" ;;
-  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|tensor-fit|tract-profile|fiber-selection|rendering|shadow-map [arguments]" >&2; exit 2 ;;
+  *) echo "usage: $0 eigen|tracking|filter|curl|curl-sampling|tractogram|nifti|tensor-fit|tract-profile|fiber-selection|tracking-regions|rendering|shadow-map [arguments]" >&2; exit 2 ;;
 esac
