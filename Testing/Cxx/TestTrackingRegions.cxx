@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace
@@ -98,6 +99,12 @@ class TrackingRegions : public ::testing::TestWithParam<Integrator>
 {
 };
 
+std::string IntegratorName(const ::testing::TestParamInfo<Integrator>& info)
+{
+  static const char* const names[] = { "Euler", "RK2", "RK4", "RK45" };
+  return names[static_cast<int>(info.param)];
+}
+
 TEST_P(TrackingRegions, SameFibersAsTrackingThenSelecting)
 {
   dti::phantom::Parameters phantom = CircleParameters({ { 40, 40, 6 } });
@@ -137,7 +144,8 @@ TEST_P(TrackingRegions, SameFibersAsTrackingThenSelecting)
 
 INSTANTIATE_TEST_SUITE_P(AllIntegrators, TrackingRegions,
   ::testing::Values(Integrator::Euler, Integrator::RungeKutta2, Integrator::RungeKutta4,
-    Integrator::RungeKutta45));
+    Integrator::RungeKutta45),
+  IntegratorName);
 
 TEST(TrackingRegions, ExcludeStopsTracingEarly)
 {
