@@ -7,6 +7,7 @@
 
 #include "DTISpiralCurl.h"
 #include "vtkDTIArrayMemory.h"
+#include "vtkDTIParallel.h"
 #include "vtkDTISpiralCurl.h"
 
 #include <vtkAOSDataArrayTemplate.h>
@@ -207,46 +208,7 @@ inline void CarryGeneric(const Carried& array, const vtkIdType* ids,
 /// "block 'name' (flat index i)", as ParaView's Multiblock Inspector shows it, for errors.
 std::string BlockName(vtkCompositeDataIterator* it);
 
-// vtkSMPTools::For that lets no exception out of a worker: under the STDThread backend one
-// (std::bad_alloc when memory runs out) would end the process in std::terminate. The first one
-// is kept, the remaining chunks are skipped, and it is thrown again on the calling thread after
-// the loop (std::bad_alloc as itself, anything else as std::runtime_error with its message).
-template <typename Work>
-void GuardedFor(vtkIdType first, vtkIdType last, vtkIdType grain, Work&& work)
-{
-  enum : int { kNone = 0, kOutOfMemory = 1, kOther = 2 };
-  std::atomic<int> failure{ kNone };
-  std::string message;
-  auto fail = [&](int code, const char* what) {
-    int expected = kNone;
-    if (failure.compare_exchange_strong(expected, code) && what)
-      message = what; // only the first failure writes it
-  };
-  vtkSMPTools::For(first, last, grain, [&](vtkIdType begin, vtkIdType end) {
-    if (failure.load(std::memory_order_relaxed) != kNone)
-      return;
-    try
-    {
-      work(begin, end);
-    }
-    catch (const std::bad_alloc&)
-    {
-      fail(kOutOfMemory, nullptr);
-    }
-    catch (const std::exception& e)
-    {
-      fail(kOther, e.what());
-    }
-    catch (...)
-    {
-      fail(kOther, "an unknown exception in a worker thread");
-    }
-  });
-  if (failure == kOutOfMemory)
-    throw std::bad_alloc();
-  if (failure == kOther)
-    throw std::runtime_error(message);
-}
+using dtivtk::GuardedFor; // vtkDTIParallel.h
 
 // Blocks of fibers run one after the other, each in parallel: progress and abort in between.
 // Each block is cut into kChunksPerBlock chunks that the threads take in turn (vtkSMPTools'
@@ -270,25 +232,17 @@ bool InBlocks(vtkDTISpiralCurl* self, vtkIdType n, double progressFrom, double p
     blocks = std::max(blocks, std::min(total / kVerticesPerBlock, n / kFibersPerBlock));
   }
   // Fiber b * n / blocks, or the first fiber at or after vertex b * total / blocks.
-  auto boundary = [&](vtkIdType b) -> vtkIdType {
-    if (!offsets || b == blocks)
-      return b * n / blocks;
-    const vtkIdType vertex = static_cast<vtkIdType>(static_cast<double>(total) * b / blocks);
-    return std::lower_bound(offsets->begin(), offsets->end() - 1, vertex) - offsets->begin();
-  };
-  vtkIdType first = 0;
-  for (vtkIdType b = 0; b < blocks; ++b)
-  {
-    if (self->CheckAbort())
-    {
-      return false;
-    }
-    const vtkIdType last = std::max(first, boundary(b + 1));
-    GuardedFor(first, last, std::max<vtkIdType>(1, (last - first) / kChunksPerBlock), work);
-    self->UpdateProgress(progressFrom + (progressTo - progressFrom) * (b + 1) / blocks);
-    first = last;
-  }
-  return true;
+  dtivtk::Blocks split;
+  split.count = blocks;
+  split.progressFrom = progressFrom;
+  split.progressTo = progressTo;
+  split.chunksPerBlock = kChunksPerBlock;
+  if (offsets)
+    split.start = [&](vtkIdType b) -> vtkIdType {
+      const vtkIdType vertex = static_cast<vtkIdType>(static_cast<double>(total) * b / blocks);
+      return std::lower_bound(offsets->begin(), offsets->end() - 1, vertex) - offsets->begin();
+    };
+  return dtivtk::ForBlocks(self, n, split, std::forward<Work>(work));
 }
 } // namespace curl
 } // namespace dtivtk
