@@ -242,13 +242,8 @@ double vtkDTIFiberSelection::GetExcludeLabel(int index) const
 
 vtkMTimeType vtkDTIFiberSelection::GetMTime()
 {
-  vtkMTimeType time = this->Superclass::GetMTime();
-  for (vtkImplicitFunction* f : { this->IncludeRegion, this->ExcludeRegion, this->EndRegion })
-  {
-    if (f)
-      time = std::max(time, f->GetMTime());
-  }
-  return time;
+  return dtivtk::selection::LatestMTime(
+    this->Superclass::GetMTime(), { this->IncludeRegion, this->ExcludeRegion, this->EndRegion });
 }
 
 int vtkDTIFiberSelection::FillInputPortInformation(int port, vtkInformation* info)

@@ -235,6 +235,14 @@ bool RegionFromFunction(vtkImplicitFunction* function, dti::Region& region, std:
   return why.empty() && Agrees(function, region, why);
 }
 
+vtkMTimeType LatestMTime(vtkMTimeType own, std::initializer_list<vtkImplicitFunction*> functions)
+{
+  for (vtkImplicitFunction* f : functions)
+    if (f)
+      own = std::max(own, f->GetMTime());
+  return own;
+}
+
 bool LabelRegions(vtkImageData* image, const std::vector<double>& labels,
   std::vector<dti::Region>& regions, std::vector<double>& absent, std::string& why)
 {

@@ -7,6 +7,9 @@
 
 #include "DTIRegion.h"
 
+#include <vtkType.h>
+
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,10 @@ namespace selection
 /// (vtkPVPlane's offset included), vtkCylinder (vtkPVCylinder). False, with `why` set, for any
 /// other function, a transform that is not linear, or a region dti::Region::Problem() refuses.
 bool RegionFromFunction(vtkImplicitFunction* function, dti::Region& region, std::string& why);
+
+/// The later of `own` and the modification times of the functions that are set: a filter's
+/// GetMTime, so that moving a region's widget re-executes it.
+vtkMTimeType LatestMTime(vtkMTimeType own, std::initializer_list<vtkImplicitFunction*> functions);
 
 /// One label region per value of `labels` over the image's point scalars (one component, any
 /// numeric type): world mm to voxel indices through origin, spacing, direction and extent.

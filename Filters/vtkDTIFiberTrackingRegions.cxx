@@ -28,11 +28,8 @@ void vtkDTIFiberTracking::SetEndRegion(vtkImplicitFunction* region)
 
 vtkMTimeType vtkDTIFiberTracking::GetMTime()
 {
-  vtkMTimeType t = this->Superclass::GetMTime();
-  for (vtkImplicitFunction* f : { this->IncludeRegion, this->ExcludeRegion, this->EndRegion })
-    if (f)
-      t = std::max(t, f->GetMTime());
-  return t;
+  return dtivtk::selection::LatestMTime(
+    this->Superclass::GetMTime(), { this->IncludeRegion, this->ExcludeRegion, this->EndRegion });
 }
 
 bool vtkDTIFiberTracking::MakeRegions(dti::RegionSet& regions)
